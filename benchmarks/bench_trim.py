@@ -22,7 +22,7 @@ from scipy.optimize import root
 
 from singletrack.steady import trim as trim_module
 from singletrack.steady.maps import trim_map
-from singletrack.steady.trim_commands import resolve_vehicle
+from singletrack.vehicles.cornering import load_cornering_vehicle
 
 __all__ = ["TrimCase", "case_map", "case_scaling"]
 
@@ -81,7 +81,7 @@ def _baseline_torques(vehicle: Any, V: np.ndarray, A: np.ndarray) -> tuple[np.nd
 
 
 def case_map(repeats: int = 5) -> TrimCase:
-    vehicle = resolve_vehicle(VEHICLE, TYRE)
+    vehicle = load_cornering_vehicle(VEHICLE, TYRE)
     speeds, lateral = np.linspace(5, 30, 26), np.linspace(0, 6, 13)
     ours, ds = _best(lambda: trim_map(vehicle, speeds, lateral, reference="mass-centre"), repeats)
     V, A = np.meshgrid(speeds, lateral, indexing="ij")
@@ -100,7 +100,7 @@ def case_map(repeats: int = 5) -> TrimCase:
 
 def case_scaling(sizes: tuple[tuple[int, int], ...] = ((13, 7), (26, 13), (52, 26), (104, 52)),
                  repeats: int = 3) -> list[TrimCase]:  # fmt: skip
-    vehicle = resolve_vehicle(VEHICLE, TYRE)
+    vehicle = load_cornering_vehicle(VEHICLE, TYRE)
     out = []
     for nv, na in sizes:
         speeds, lateral = np.linspace(5, 30, nv), np.linspace(0, 6, na)

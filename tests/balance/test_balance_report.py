@@ -5,7 +5,7 @@ import pytest
 from singletrack.balance.assumptions import assumption_table
 from singletrack.balance.carriage import PAPER_RSB1
 from singletrack.balance.quotes import seed001_quotes
-from singletrack.balance.report_section import balance_section
+from singletrack.report.sections.balance import balance_section
 from singletrack.vehicles import load_vehicle
 
 

@@ -13,7 +13,7 @@ from singletrack.steady.low_speed import (
 )
 from singletrack.steady.master import f1_zero, kinematic_steer, master_curves
 from singletrack.steady.trim import trim
-from singletrack.steady.trim_commands import resolve_vehicle
+from singletrack.vehicles.cornering import load_cornering_vehicle
 from singletrack.vehicles import load_vehicle
 from singletrack.vehicles.cornering import CorneringVehicle, load_cornering_vehicle
 
@@ -23,7 +23,7 @@ LATERAL = np.linspace(0.5, 8.0, 16)
 
 @pytest.fixture(scope="module")
 def tourer():
-    v = resolve_vehicle("sharp-limebeer-tourer", "mf-mc")
+    v = load_cornering_vehicle("sharp-limebeer-tourer", "mf-mc")
     return v, master_curves(v, RADII, LATERAL, reference="mass-centre")
 
 
@@ -80,7 +80,7 @@ def test_kinematic_steer_is_the_no_slip_steer_on_large_radii():
 
 
 def test_cli_master_json_equals_api(run_cli, tmp_path):
-    v = resolve_vehicle("benchmark", None)
+    v = load_cornering_vehicle("benchmark", None)
     api = master_curves(v, [30.0, 60.0], [0.5, 1.0], reference="mass-centre")
     code, out, _ = run_cli(["master", "benchmark", "--radii", "30,60", "--lateral-accelerations",
                             "0.5,1", "--json", "--out", tmp_path / "m.csv"])  # fmt: skip
@@ -103,7 +103,7 @@ def test_cli_master_bad_input(run_cli, tmp_path):
 def test_f1_zero_of_a_motorcycle_with_its_rider_equals_the_linear_limit(name):
     # no-slip knife edges: the trim (upper body as its own body) against the linear relation
     # of the rigid bicycle (upper body merged into B by the parallel-axis theorem)
-    v = resolve_vehicle(name, "no-slip").replace(front_crown_radius=0.0, rear_crown_radius=0.0)
+    v = load_cornering_vehicle(name, "no-slip").replace(front_crown_radius=0.0, rear_crown_radius=0.0)
     assert f1_zero(v) == pytest.approx(linear_zero_speed_torque_radius(v.rigid_bicycle()),
                                        rel=3e-5)  # fmt: skip
 

@@ -9,7 +9,7 @@ import pytest
 
 from singletrack.steady.maps import trim_map
 from singletrack.steady.trim import COMPONENTS, trim
-from singletrack.steady.trim_commands import resolve_vehicle
+from singletrack.vehicles.cornering import load_cornering_vehicle
 from singletrack.vehicles import derived_quantities
 from singletrack.vehicles.cornering import load_cornering_vehicle
 
@@ -19,7 +19,7 @@ LATERAL = np.linspace(0.0, 6.0, 13)  # and 0-6 m/s^2
 
 @pytest.fixture(scope="module", params=[None, "mf-mc"], ids=["own-tyres", "mf-mc"])
 def tourer_map(request):
-    vehicle = resolve_vehicle("sharp-limebeer-tourer", request.param)
+    vehicle = load_cornering_vehicle("sharp-limebeer-tourer", request.param)
     return request.param, vehicle, trim_map(vehicle, SPEEDS, LATERAL, reference="mass-centre")
 
 
@@ -81,7 +81,7 @@ def test_quoted_example_is_of_the_same_size():
     # Seed 003: touring bike at 20 m/s and 4 m/s^2, N +42.3, F -51.8, total -9.5 N m. The
     # vehicles differ (ours is Sharp & Limebeer's tourer), so only the size is compared: the
     # two big components within 15 % of the seed's, their sum aligning.
-    r = trim(resolve_vehicle("sharp-limebeer-tourer", "mf-mc"), 20.0, lateral_acceleration=4.0,
+    r = trim(load_cornering_vehicle("sharp-limebeer-tourer", "mf-mc"), 20.0, lateral_acceleration=4.0,
              reference="mass-centre")  # fmt: skip
     assert r.status == "converged"
     normal, lateral = float(r.components["N"]), float(r.components["F"])
@@ -95,7 +95,7 @@ def test_braking_changes_only_the_tyre_components(tyre):
     # Seed 003 sec. V: braking (a_x = -6 m/s^2, equal longitudinal slip front and rear) makes the
     # torque more misaligning, mainly through the front braking force S; gyroscopic, centrifugal
     # and weight components hardly change. Both tyres' slip ratios are equal.
-    vehicle = resolve_vehicle("sharp-limebeer-tourer", tyre)
+    vehicle = load_cornering_vehicle("sharp-limebeer-tourer", tyre)
     base = trim(vehicle, 20.0, lateral_acceleration=4.0, reference="mass-centre")
     brake = trim(vehicle, 20.0, lateral_acceleration=4.0, longitudinal_acceleration=-6.0,
                  reference="mass-centre")  # fmt: skip
@@ -115,7 +115,7 @@ def test_braking_changes_only_the_tyre_components(tyre):
 
 def test_a_x_maps_converge():
     # Figs 15-16 need the full map at a_x = +-6 m/s^2
-    vehicle = resolve_vehicle("sharp-limebeer-tourer", "mf-mc")
+    vehicle = load_cornering_vehicle("sharp-limebeer-tourer", "mf-mc")
     for ax in (-6.0, 6.0):
         ds = trim_map(vehicle, SPEEDS, LATERAL, longitudinal_acceleration=ax,
                       reference="mass-centre")  # fmt: skip
@@ -168,7 +168,7 @@ def test_rolling_resistance_opposes_rolling():
     # My > 0 (contact.py) opposes forward rolling: a free-rolling front wheel then needs a
     # rearward ground force F_x = -My / r_F (it is not driven), the rear tyre pushes, and in
     # straight running at constant speed with no aero the two longitudinal forces cancel.
-    v = resolve_vehicle("sharp-limebeer-tourer", "mf-mc")
+    v = load_cornering_vehicle("sharp-limebeer-tourer", "mf-mc")
     v = dataclasses.replace(v, aero=None)
     r = trim(v, 15.0, lateral_acceleration=0.0)
     front, rear = r.tyres["front"], r.tyres["rear"]
@@ -181,7 +181,7 @@ def test_rolling_resistance_opposes_rolling():
 
 
 def test_right_turns_mirror_left_turns_with_mf_mc():
-    v = resolve_vehicle("sharp-limebeer-tourer", "mf-mc")
+    v = load_cornering_vehicle("sharp-limebeer-tourer", "mf-mc")
     kw = {"longitudinal_acceleration": np.array([-3.0, 0.0, 3.0]), "reference": "mass-centre"}
     left = trim(v, 18.0, lateral_acceleration=4.0, **kw)
     right = trim(v, 18.0, lateral_acceleration=-4.0, **kw)
@@ -194,7 +194,7 @@ def test_right_turns_mirror_left_turns_with_mf_mc():
 def test_a_single_failing_point_reports_instead_of_crashing():
     # scalar inputs go through the continuation too (it works on flat arrays); these turns
     # (R = 0.67 and 0.17 m) are tighter than the tyres or the geometry allow
-    for vehicle, speed in ((resolve_vehicle("sharp-limebeer-tourer", None), 2.0),
+    for vehicle, speed in ((load_cornering_vehicle("sharp-limebeer-tourer", None), 2.0),
                            (load_cornering_vehicle("benchmark"), 1.0)):  # fmt: skip
         r = trim(vehicle, speed, lateral_acceleration=6.0)
         assert r.status.shape == ()
@@ -204,7 +204,7 @@ def test_a_single_failing_point_reports_instead_of_crashing():
 def test_braking_is_continuous_through_zero():
     # a tiny deceleration that drag and rolling resistance provide alone needs no brake: the
     # trim stays in rear-drive mode and matches a_x = 0 continuously
-    v = resolve_vehicle("sharp-limebeer-tourer", None)
+    v = load_cornering_vehicle("sharp-limebeer-tourer", None)
     kw = {"lateral_acceleration": 3.0, "reference": "mass-centre"}
     zero = trim(v, 30.0, longitudinal_acceleration=0.0, **kw)
     tiny = trim(v, 30.0, longitudinal_acceleration=-1e-6, **kw)
@@ -218,7 +218,7 @@ def test_braking_is_continuous_through_zero():
 def test_aerodynamic_drag_and_lift_closed_form():
     # straight running at constant speed: the tyres carry drag D = rho CdA V^2 / 2 (plus
     # rolling resistance) and lift L = rho ClA V^2 / 2 off the normal loads
-    v = resolve_vehicle("sharp-limebeer-tourer", "no-slip")
+    v = load_cornering_vehicle("sharp-limebeer-tourer", "no-slip")
     aero = v.aero
     V = 30.0
     r = trim(v, V, lateral_acceleration=0.0)

@@ -5,8 +5,8 @@ import json
 import pytest
 
 from singletrack.steady.trim import COMPONENTS, trim
-from singletrack.steady.trim_commands import resolve_vehicle
-from singletrack.steady.trim_report_section import QUOTED_EXAMPLE, TOURER, quoted_example_rows
+from singletrack.vehicles.cornering import load_cornering_vehicle
+from singletrack.report.sections.trim import QUOTED_EXAMPLE, TOURER, quoted_example_rows
 
 
 def test_quoted_example_rows_equal_api_and_cli(run_cli):
@@ -14,7 +14,7 @@ def test_quoted_example_rows_equal_api_and_cli(run_cli):
     assert rows[0][2:4] == ["+42.3", "-51.8"]  # the seed's printed values, as printed
     q = QUOTED_EXAMPLE
     for row, tyre in zip(rows[1:], (None, "mf-mc"), strict=True):
-        r = trim(resolve_vehicle(TOURER, tyre), q["speed"],
+        r = trim(load_cornering_vehicle(TOURER, tyre), q["speed"],
                  lateral_acceleration=q["lateral_acceleration"], reference="mass-centre")  # fmt: skip
         assert row[1] == "converged"
         assert float(row[2]) == pytest.approx(float(r.components["N"]), abs=0.05)

@@ -12,37 +12,37 @@ __all__ = ["SECTION_BUILDERS", "build_report"]
 
 
 def _linear() -> Section:
-    from singletrack.linear.report_section import linear_section
+    from singletrack.report.sections.linear import linear_section
 
     return linear_section()
 
 
 def _balance() -> Section:
-    from singletrack.balance.report_section import balance_section
+    from singletrack.report.sections.balance import balance_section
 
     return balance_section()
 
 
 def _steady() -> Section:
-    from singletrack.steady.report_section import steady_section
+    from singletrack.report.sections.steady import steady_section
 
     return steady_section()
 
 
 def _trim() -> Section:
-    from singletrack.steady.trim_report_section import trim_section
+    from singletrack.report.sections.trim import trim_section
 
     return trim_section()
 
 
 def _master() -> Section:
-    from singletrack.steady.master_report_section import master_section
+    from singletrack.report.sections.master import master_section
 
     return master_section()
 
 
 def _trials() -> Section:
-    from singletrack.trials.report_section import trials_section
+    from singletrack.report.sections.trials import trials_section
 
     return trials_section()
 

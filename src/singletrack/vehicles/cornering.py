@@ -256,15 +256,26 @@ def cornering_catalogue() -> dict[str, Path]:
     return {p.stem: p for p in sorted(_library_dir().glob("*.toml")) if is_cornering_file(p)}
 
 
-def load_cornering_vehicle(name_or_path: str | os.PathLike[str]) -> CorneringVehicle:
+def load_cornering_vehicle(
+    name_or_path: str | os.PathLike[str], tyre: str | None = None
+) -> CorneringVehicle:
     """A cornering built-in or file, or any benchmark vehicle (knife edges, no-slip tyres).
+
+    ``tyre``, a contact-law name (``no-slip``, ``mf-mc``, ...), replaces both tyres.
 
     Examples
     --------
     >>> load_cornering_vehicle("benchmark").front_crown_radius
     0.0
     """
-    key = str(name_or_path)
+    v = _load_cornering(str(name_or_path))
+    if tyre:
+        v = v.replace(rear_tyre=contact_tyre(tyre, "rear", "--tyre"),
+                      front_tyre=contact_tyre(tyre, "front", "--tyre"))  # fmt: skip
+    return v
+
+
+def _load_cornering(key: str) -> CorneringVehicle:
     catalogue = cornering_catalogue()
     if key in catalogue:
         v = read_cornering_toml(catalogue[key])

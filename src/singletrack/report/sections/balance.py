@@ -18,7 +18,7 @@ from singletrack.balance.carriage import (
     carriage_paths,
 )
 from singletrack.balance.controllability import balance_analysis, balance_authority
-from singletrack.balance.figures import (
+from singletrack.report.figures.balance import (
     authority_figure,
     paths_figure,
     ride_figure,

@@ -32,11 +32,11 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """Seed 004 master curves: T - f1(0)/R and the steer less its kinematic part against
         V^2/R on several radii, with f1(0) and how well the curves collapse."""
-        from singletrack.steady.figures_master import master_figure
+        from singletrack.report.figures.master import master_figure
         from singletrack.steady.master import master_curves
-        from singletrack.steady.trim_commands import resolve_vehicle
+        from singletrack.vehicles.cornering import load_cornering_vehicle
 
-        v = resolve_vehicle(vehicle, tyre)
+        v = load_cornering_vehicle(vehicle, tyre)
         R = parse_range(radii, "--radii")
         A = parse_range(lateral_accelerations, "--lateral-accelerations")
         ds = master_curves(v, R, A, f1=f1, reference=reference)

@@ -7,14 +7,14 @@ from typing import Any
 import numpy as np
 
 from singletrack.report.document import Figure, Section, Table, Text, figure_svg
-from singletrack.steady.figures_master import master_figure
+from singletrack.report.figures.master import master_figure
 from singletrack.steady.low_speed import (
     generalised_low_speed_torque_radius,
     karanam_chatterjee_eq13,
     linear_zero_speed_torque_radius,
 )
 from singletrack.steady.master import f1_zero, master_curves
-from singletrack.steady.trim_commands import resolve_vehicle
+from singletrack.vehicles.cornering import load_cornering_vehicle
 
 __all__ = ["F1_VEHICLES", "f1_rows", "master_section"]
 
@@ -32,8 +32,8 @@ def f1_rows() -> list[list[str]]:
     and generalised (front mass on the steer axis assumed, no tyre moments)."""
     rows = []
     for name, tyre in F1_VEHICLES:
-        v = resolve_vehicle(name, tyre)
-        knife = resolve_vehicle(name, "no-slip").replace(front_crown_radius=0.0,
+        v = load_cornering_vehicle(name, tyre)
+        knife = load_cornering_vehicle(name, "no-slip").replace(front_crown_radius=0.0,
                                                          rear_crown_radius=0.0)  # fmt: skip
         bike = v.rigid_bicycle()
         rf, rr = v.front_crown_radius, v.rear_crown_radius
@@ -65,7 +65,7 @@ def master_section() -> Section:
         "assume the front assembly's mass on the steer axis.",
     ))  # fmt: skip
     for name, tyre in (("sharp-limebeer-tourer", "mf-mc"), ("benchmark", None)):
-        v = resolve_vehicle(name, tyre)
+        v = load_cornering_vehicle(name, tyre)
         lateral = LATERAL if tyre else np.linspace(0.25, 4.0, 16)
         ds = master_curves(v, RADII, lateral, reference="mass-centre")
         worst_t = float(np.nanmax(ds.torque_shifted_spread / ds.torque_spread))

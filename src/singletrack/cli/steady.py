@@ -190,7 +190,7 @@ def ratios_command(
     write_ratios_csv(ds, out)
     if plot is not None:
         from singletrack.report.document import plt
-        from singletrack.steady.figures import ratios_figure
+        from singletrack.report.figures.steady import ratios_figure
 
         fig = ratios_figure(ds, f"{ds.attrs['vehicle']} ({ds.attrs['load_case']})")
         save_figure(fig, plot)

@@ -10,10 +10,10 @@ import numpy as np
 import xarray as xr
 
 from singletrack.report.document import Figure, Section, Table, Text, figure_svg
-from singletrack.steady.figures_trim import acceleration_index_figure, contour_figure
+from singletrack.report.figures.trim import acceleration_index_figure, contour_figure
 from singletrack.steady.maps import acceleration_index_curves, trim_map
 from singletrack.steady.trim import COMPONENTS, trim
-from singletrack.steady.trim_commands import resolve_vehicle
+from singletrack.vehicles.cornering import load_cornering_vehicle
 
 __all__ = [
     "AI_RADII",
@@ -54,7 +54,7 @@ def quoted_example_rows() -> list[list[str]]:
     rows = [["seed 003 (its touring bike)", "-", f"{q['N']:+.1f}", f"{q['F']:+.1f}", "-",
              f"{q['sum N + F']:+.1f} (rider +9.5)"] + ["-"] * 6]  # fmt: skip
     for label, tyre in (("tourer, own tyres", None), ("tourer, MF-MC sets", "mf-mc")):
-        r = trim(resolve_vehicle(TOURER, tyre), q["speed"],
+        r = trim(load_cornering_vehicle(TOURER, tyre), q["speed"],
                  lateral_acceleration=q["lateral_acceleration"], reference="mass-centre")  # fmt: skip
         c = {k: float(r.components[k]) for k in COMPONENTS}
         rows.append([label, str(r.status), f"{c['N']:+.1f}", f"{c['F']:+.1f}",
@@ -91,7 +91,7 @@ def independent_checks(base: xr.Dataset) -> list[list[str]]:
     rows.append(["(b) Karanam & Chatterjee Eq. (13) as printed / lean sign corrected", "-",
                  f"{karanam_chatterjee_eq13(a3, as_printed=True):+.4f} / "
                  f"{karanam_chatterjee_eq13(a3):+.4f}", "printed lean sign wrong"])  # fmt: skip
-    tourer = resolve_vehicle(TOURER, "mf-mc")
+    tourer = load_cornering_vehicle(TOURER, "mf-mc")
     left = trim(tourer, 20.0, lateral_acceleration=4.0, longitudinal_acceleration=-3.0)
     right = trim(tourer, 20.0, lateral_acceleration=-4.0, longitudinal_acceleration=-3.0)
     rows.append(["(e) mirror: rider torque, left vs right turn (20 m/s, 4 m/s^2, braking 3)",
@@ -123,8 +123,8 @@ def _status_line(ds: xr.Dataset) -> str:
 def trim_section() -> Section:
     """Maps of the torque and its eight components for the Sharp-Limebeer tourer (own tyres and
     MF-MC), the a_x = +-6 m/s^2 changes, acceleration indices and the quoted example."""
-    own = resolve_vehicle(TOURER, None)
-    mfmc = resolve_vehicle(TOURER, "mf-mc")
+    own = load_cornering_vehicle(TOURER, None)
+    mfmc = load_cornering_vehicle(TOURER, "mf-mc")
     t0 = time.perf_counter()
     base = trim_map(own, MAP_SPEEDS, MAP_LATERAL, reference="mass-centre")
     elapsed = time.perf_counter() - t0
@@ -209,7 +209,7 @@ def trim_section() -> Section:
         f"{_status_line(accelerating)}).",
     ))  # fmt: skip
     for name in (TOURER, "bikesim-big-sports", "bikesim-touring", "bikesim-cruiser"):
-        ai = acceleration_index_curves(resolve_vehicle(name, "mf-mc"), AI_RADII, MAP_SPEEDS,
+        ai = acceleration_index_curves(load_cornering_vehicle(name, "mf-mc"), AI_RADII, MAP_SPEEDS,
                                        reference="mass-centre")  # fmt: skip
         items.append(Figure(
             figure_svg(acceleration_index_figure(ai, f"Fig 3: acceleration index, {name}")),

@@ -10,7 +10,7 @@ from singletrack.linear.matrices import benchmark_matrices
 from singletrack.linear.published import CRITICAL_SPEEDS, EIGENVALUES, MATRICES, SPEEDS
 from singletrack.linear.validation import validation_model
 from singletrack.report.document import Figure, Section, Table, Text, figure_svg
-from singletrack.report.figures import eigenvalue_figure
+from singletrack.report.figures.linear import eigenvalue_figure
 from singletrack.vehicles.library import builtin_vehicles, load_vehicle
 
 __all__ = ["linear_section"]

@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 
 from singletrack.report.document import Figure, Section, Table, Text, figure_svg
-from singletrack.steady.figures import ratios_figure
+from singletrack.report.figures.steady import ratios_figure
 from singletrack.steady.ratios import FIG13_RADIUS, FIG13_RIDER_LEAN, handling_ratios
 from singletrack.steady.simple import steady_turn, steady_turn_forward, steady_turn_from_roll
 from singletrack.tyres.named import TYRE_MODEL_NAMES

@@ -124,7 +124,7 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """Wheel paths and accelerations of the pendulum-carriage for the logistic steer input."""
         from singletrack.balance.carriage import LogisticSteer, carriage_paths
-        from singletrack.balance.figures import paths_figure
+        from singletrack.report.figures.balance import paths_figure
 
         kinds = ("front", "rear") if steering == "both" else (_steering(steering),)
         steer = LogisticSteer(np.radians(amplitude_deg), rate)
@@ -207,9 +207,9 @@ def register(app: typer.Typer) -> None:
         term (inertial, static, swing, centripetal), for the validation model."""
         from singletrack.balance.assumptions import apply_assumptions, uprighting_moment
         from singletrack.balance.carriage import LogisticSteer
-        from singletrack.balance.figures import uprighting_figure
         from singletrack.cli import parse_range
         from singletrack.linear.validation import validation_model
+        from singletrack.report.figures.balance import uprighting_figure
         from singletrack.vehicles import load_vehicle
 
         if not (np.isfinite(speed) and speed >= 0):
@@ -280,8 +280,8 @@ def register(app: typer.Typer) -> None:
         plot: Annotated[Path | None, typer.Option(help="lean and steer against time")] = None,
     ) -> None:
         """Closed-loop ride of the pendulum-carriage with an LQR steer-rate rider."""
-        from singletrack.balance.figures import ride_figure
         from singletrack.balance.riding import lqr_rider, ride
+        from singletrack.report.figures.balance import ride_figure
 
         steer = _steering(steering)
         carriage, _ = resolve_carriage(vehicle)

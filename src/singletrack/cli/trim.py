@@ -11,23 +11,12 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
-__all__ = ["register", "resolve_vehicle"]
-
-
-def resolve_vehicle(vehicle: str, tyre: str | None):
-    """A cornering vehicle by name or file, with its tyres optionally replaced by name."""
-    from singletrack.tyres.contact import contact_tyre
-    from singletrack.vehicles.cornering import load_cornering_vehicle
-
-    v = load_cornering_vehicle(vehicle)
-    if tyre:
-        v = v.replace(rear_tyre=contact_tyre(tyre, "rear", "--tyre"),
-                      front_tyre=contact_tyre(tyre, "front", "--tyre"))  # fmt: skip
-    return v
+__all__ = ["register"]
 
 
 def register(app: typer.Typer) -> None:
     from singletrack.cli import emit_json, parse_range, save_figure
+    from singletrack.vehicles.cornering import load_cornering_vehicle
 
     console = Console()
 
@@ -58,7 +47,7 @@ def register(app: typer.Typer) -> None:
         """Steady-cornering trim at one point, with the steering-torque decomposition."""
         from singletrack.steady.trim import COMPONENTS, trim
 
-        v = resolve_vehicle(vehicle, tyre)
+        v = load_cornering_vehicle(vehicle, tyre)
         result = trim(
             v,
             speed,
@@ -117,10 +106,10 @@ def register(app: typer.Typer) -> None:
         """Trim and decomposition over speed x lateral acceleration (seed 003 Figs 5-14)."""
         from rich.progress import Progress
 
-        from singletrack.steady.figures_trim import contour_figure
+        from singletrack.report.figures.trim import contour_figure
         from singletrack.steady.maps import trim_map, write_map
 
-        v = resolve_vehicle(vehicle, tyre)
+        v = load_cornering_vehicle(vehicle, tyre)
         V = parse_range(speeds)
         A = parse_range(lateral_accelerations, "--lateral-accelerations")
         import xarray as xr

@@ -1,0 +1,65 @@
+"""CLI verbs for the vehicle library: ``vehicles`` and ``show``."""
+
+from __future__ import annotations
+
+import math
+
+import typer
+from rich.table import Table
+
+from singletrack.cli._common import (
+    JsonOpt,
+    VehicleArg,
+    console,
+    emit_json,
+)
+
+__all__ = ["register"]
+
+
+def register(app: typer.Typer) -> None:
+    @app.command()
+    def vehicles(as_json: JsonOpt = False) -> None:
+        """List the built-in vehicles."""
+        from singletrack.vehicles import builtin_vehicles
+
+        found = builtin_vehicles()
+        if as_json:
+            emit_json(found)
+            return
+        table = Table("name", "description", title="built-in vehicles")
+        for name, desc in found.items():
+            table.add_row(name, desc)
+        console.print(table)
+
+
+    @app.command()
+    def show(vehicle: VehicleArg, as_json: JsonOpt = False) -> None:
+        """Parameters and derived quantities of a vehicle."""
+        from singletrack.vehicles import PARAMETER_UNITS, derived_quantities, load_vehicle
+
+        bike = load_vehicle(vehicle)
+        derived = {k: float(v) for k, v in derived_quantities(bike).items()}
+        derived["head_angle_deg"] = math.degrees(derived["head_angle"])
+        if as_json:
+            emit_json(
+                {
+                    "name": bike.name,
+                    "description": bike.description,
+                    "source": bike.source,
+                    "parameters": bike.as_dict(),
+                    "derived": derived,
+                }
+            )
+            return
+        console.print(f"[bold]{bike.name}[/bold]: {bike.description}")
+        table = Table("parameter", "value", "unit", title="benchmark parameters (z down)")
+        for k, v in bike.as_dict().items():
+            table.add_row(k, f"{v:.6g}", PARAMETER_UNITS[k])
+        console.print(table)
+        table = Table("derived", "value", title="derived quantities")
+        for k, v in derived.items():
+            table.add_row(k, f"{v:.6g}")
+        console.print(table)
+
+

@@ -1,0 +1,1 @@
+"""Figures, one module per capability; they read result objects and compute no physics."""
