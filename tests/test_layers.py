@@ -89,7 +89,7 @@ def test_no_package_cycles() -> None:
         path.append(node)
         for nxt in sorted(edges.get(node, ())):
             if state.get(nxt) == 1:
-                cycle = path[path.index(nxt):] + [nxt]
+                cycle = [*path[path.index(nxt):], nxt]
                 raise AssertionError("import cycle between packages: " + " -> ".join(cycle))
             if nxt not in state:
                 visit(nxt)

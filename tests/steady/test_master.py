@@ -13,7 +13,6 @@ from singletrack.steady.low_speed import (
 )
 from singletrack.steady.master import f1_zero, kinematic_steer, master_curves
 from singletrack.steady.trim import trim
-from singletrack.vehicles.cornering import load_cornering_vehicle
 from singletrack.vehicles import load_vehicle
 from singletrack.vehicles.cornering import CorneringVehicle, load_cornering_vehicle
 

@@ -12,15 +12,15 @@ import pytest
 
 from singletrack.report.build import SECTION_BUILDERS
 from singletrack.report.document import Figure, Table
-from singletrack.steady import steady_turn, steady_turn_from_roll
 from singletrack.report.figures.steady import ratios_figure
-from singletrack.steady.ratios import handling_ratios, ratios_table, write_ratios_csv
 from singletrack.report.sections.steady import (
     WORKED_COLUMNS,
     WORKED_POINT,
     independent_checks,
     steady_section,
 )
+from singletrack.steady import steady_turn, steady_turn_from_roll
+from singletrack.steady.ratios import handling_ratios, ratios_table, write_ratios_csv
 
 SPEEDS = np.linspace(2.0, 8.0, 7)
 

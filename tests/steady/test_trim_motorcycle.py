@@ -9,7 +9,6 @@ import pytest
 
 from singletrack.steady.maps import trim_map
 from singletrack.steady.trim import COMPONENTS, trim
-from singletrack.vehicles.cornering import load_cornering_vehicle
 from singletrack.vehicles import derived_quantities
 from singletrack.vehicles.cornering import load_cornering_vehicle
 

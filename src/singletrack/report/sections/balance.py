@@ -18,6 +18,10 @@ from singletrack.balance.carriage import (
     carriage_paths,
 )
 from singletrack.balance.controllability import balance_analysis, balance_authority
+from singletrack.balance.quotes import seed001_quotes
+from singletrack.balance.riding import lqr_rider, ride
+from singletrack.linear.validation import validation_model
+from singletrack.report.document import Figure, Section, Table, Text, figure_svg
 from singletrack.report.figures.balance import (
     authority_figure,
     paths_figure,
@@ -25,10 +29,6 @@ from singletrack.report.figures.balance import (
     steer_input_figure,
     uprighting_figure,
 )
-from singletrack.balance.quotes import seed001_quotes
-from singletrack.balance.riding import lqr_rider, ride
-from singletrack.linear.validation import validation_model
-from singletrack.report.document import Figure, Section, Table, Text, figure_svg
 from singletrack.vehicles.library import builtin_vehicles, load_vehicle
 
 __all__ = ["balance_section", "strategy_rides"]
