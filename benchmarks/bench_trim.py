@@ -22,7 +22,7 @@ from scipy.optimize import root
 
 from singletrack.steady import trim as trim_module
 from singletrack.steady.maps import trim_map
-from singletrack.vehicles.cornering import load_cornering_vehicle
+from singletrack.vehicles import load_cornering_vehicle
 
 __all__ = ["TrimCase", "case_map", "case_scaling"]
 

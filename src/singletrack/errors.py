@@ -8,6 +8,7 @@ from __future__ import annotations
 
 __all__ = [
     "ConvergenceError",
+    "MeasurementWarning",
     "DataFormatError",
     "ParameterError",
     "SingletrackError",
@@ -33,3 +34,9 @@ class UnknownVehicleError(SingletrackError, LookupError):
 
 class ConvergenceError(SingletrackError, RuntimeError):
     """A numerical solve did not converge at a named operating point."""
+
+
+class MeasurementWarning(UserWarning):
+    """Measured data break a check that real measurements routinely break (the triangle
+    inequality of principal moments): the computation goes on. ``strict=True`` (``--strict``
+    on the command line) makes it a :class:`ParameterError`."""

@@ -22,7 +22,7 @@ from singletrack.steady import (
     steady_turn_from_roll,
 )
 from singletrack.tyres import Linear, tyre_model
-from singletrack.vehicles.steady_vehicle import load_steady_vehicle
+from singletrack.vehicles import load_steady_vehicle
 
 MTB = load_steady_vehicle("mtb-instrumented")
 L, EPS, T, TC, G = MTB.wheelbase, MTB.steer_axis_tilt, MTB.trail, MTB.mechanical_trail, MTB.g

@@ -18,7 +18,7 @@ from singletrack.steady.low_speed import (
 )
 from singletrack.steady.trim import COMPONENTS, trim
 from singletrack.vehicles import derived_quantities, load_vehicle
-from singletrack.vehicles.cornering import CorneringVehicle, load_cornering_vehicle
+from singletrack.vehicles import CorneringVehicle, load_cornering_vehicle
 
 BENCH = load_vehicle("benchmark")
 

@@ -18,7 +18,7 @@ from scipy.spatial.transform import Rotation
 
 from singletrack.steady.trim import trim
 from singletrack.vehicles import load_vehicle
-from singletrack.vehicles.cornering import CorneringVehicle
+from singletrack.vehicles.description import CorneringVehicle
 
 BENCH = load_vehicle("benchmark")
 G = 9.81

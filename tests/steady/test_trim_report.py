@@ -6,7 +6,7 @@ import pytest
 
 from singletrack.report.sections.trim import QUOTED_EXAMPLE, TOURER, quoted_example_rows
 from singletrack.steady.trim import COMPONENTS, trim
-from singletrack.vehicles.cornering import load_cornering_vehicle
+from singletrack.vehicles import load_cornering_vehicle
 
 
 def test_quoted_example_rows_equal_api_and_cli(run_cli):

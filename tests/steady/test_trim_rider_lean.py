@@ -11,7 +11,7 @@ from scipy.optimize import brentq
 from singletrack.errors import ParameterError
 from singletrack.steady.trim import COMPONENTS, trim
 from singletrack.vehicles import derived_quantities, load_vehicle
-from singletrack.vehicles.cornering import CorneringVehicle, UpperBody
+from singletrack.vehicles.description import CorneringVehicle, UpperBody
 from singletrack.vehicles.parameters import BenchmarkParameters
 
 BENCH = load_vehicle("benchmark")

@@ -30,9 +30,9 @@ import pytest
 from singletrack.steady.simple import steady_turn
 from singletrack.steady.trim import trim
 from singletrack.vehicles import derived_quantities, load_vehicle
-from singletrack.vehicles.cornering import CorneringVehicle
+from singletrack.vehicles.description import CorneringVehicle
 from singletrack.vehicles.parameters import BenchmarkParameters
-from singletrack.vehicles.steady_vehicle import steady_vehicle_from_benchmark
+from singletrack.vehicles.static_loads import steady_vehicle_from_benchmark
 
 BENCH = load_vehicle("benchmark")
 D = derived_quantities(BENCH)

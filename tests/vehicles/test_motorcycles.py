@@ -14,7 +14,7 @@ from hypothesis import strategies as st
 
 from singletrack.errors import SingletrackError
 from singletrack.vehicles import derived_quantities
-from singletrack.vehicles.cornering import load_cornering_vehicle
+from singletrack.vehicles import load_cornering_vehicle
 from singletrack.vehicles.motorcycles import (
     LIBRARY_FILES,
     Body,

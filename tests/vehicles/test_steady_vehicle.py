@@ -11,7 +11,7 @@ import pytest
 
 from singletrack.errors import DataFormatError, ParameterError, UnknownVehicleError
 from singletrack.vehicles import builtin_vehicles, derived_quantities, load_vehicle
-from singletrack.vehicles.steady_vehicle import (
+from singletrack.vehicles.static_loads import (
     LoadCase,
     SteadyVehicle,
     is_steady_file,

@@ -34,7 +34,7 @@ def register(app: typer.Typer) -> None:
         V^2/R on several radii, with f1(0) and how well the curves collapse."""
         from singletrack.report.figures.master import master_figure
         from singletrack.steady.master import master_curves
-        from singletrack.vehicles.cornering import load_cornering_vehicle
+        from singletrack.vehicles import load_cornering_vehicle
 
         v = load_cornering_vehicle(vehicle, tyre)
         R = parse_range(radii, "--radii")

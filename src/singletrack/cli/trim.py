@@ -16,7 +16,7 @@ __all__ = ["register"]
 
 def register(app: typer.Typer) -> None:
     from singletrack.cli import emit_json, parse_range, save_figure
-    from singletrack.vehicles.cornering import load_cornering_vehicle
+    from singletrack.vehicles import load_cornering_vehicle
 
     console = Console()
 

@@ -18,7 +18,7 @@ import xarray as xr
 
 from singletrack.errors import ParameterError
 from singletrack.steady.trim import COMPONENTS, TrimResult, trim
-from singletrack.vehicles.cornering import CorneringVehicle
+from singletrack.vehicles.description import CorneringVehicle
 
 __all__ = [
     "STATUS_CODES",
@@ -80,7 +80,7 @@ def trim_map(
 
     Examples
     --------
-    >>> from singletrack.vehicles.cornering import load_cornering_vehicle
+    >>> from singletrack.vehicles import load_cornering_vehicle
     >>> ds = trim_map(load_cornering_vehicle("benchmark"), [5.0, 10.0], [1.0, 2.0])
     >>> ds.sizes["speed"], ds.sizes["component"], int(ds.status.max())
     (2, 8, 0)

@@ -28,7 +28,7 @@ import xarray as xr
 
 from singletrack.errors import ParameterError
 from singletrack.steady.trim import trim
-from singletrack.vehicles.cornering import CorneringVehicle
+from singletrack.vehicles.description import CorneringVehicle
 
 __all__ = ["F1_RADIUS", "F1_SPEED", "f1_zero", "kinematic_steer", "master_curves"]
 
@@ -43,7 +43,7 @@ def f1_zero(vehicle: CorneringVehicle, **options: Any) -> float:
 
     Examples
     --------
-    >>> from singletrack.vehicles.cornering import load_cornering_vehicle
+    >>> from singletrack.vehicles import load_cornering_vehicle
     >>> round(f1_zero(load_cornering_vehicle("benchmark")), 3)
     -7.573
     """
@@ -75,7 +75,7 @@ def master_curves(vehicle: CorneringVehicle, radii: Any, lateral_accelerations: 
 
     Examples
     --------
-    >>> from singletrack.vehicles.cornering import load_cornering_vehicle
+    >>> from singletrack.vehicles import load_cornering_vehicle
     >>> ds = master_curves(load_cornering_vehicle("benchmark"), [30.0, 60.0], [0.5, 1.0, 2.0])
     >>> bool((ds.torque_shifted_spread < 0.1 * ds.torque_spread).all())
     True

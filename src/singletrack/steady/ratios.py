@@ -31,7 +31,7 @@ import xarray as xr
 from singletrack.errors import ParameterError
 from singletrack.steady.simple import steady_turn
 from singletrack.tyres.named import tyre_pair
-from singletrack.vehicles.steady_vehicle import load_steady_vehicle
+from singletrack.vehicles import load_steady_vehicle
 
 __all__ = [
     "FIG13_RADIUS",

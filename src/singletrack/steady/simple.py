@@ -24,15 +24,19 @@ idealised tyre whose force Eq. 10 leaves indeterminate (infinity times zero).
 
 Axes and signs
 --------------
-Turn-relative, as in seed 000's figures (drawn for a clockwise turn): roll ``phi``, steer
-``delta``, ground steer ``delta'``, cambers ``gamma``, slips ``alpha``, lateral forces ``F_y``,
-the lateral acceleration ``a_n`` and the steering torque ``T_delta`` (applied by the rider to the
-handlebar, about the steer axis) are positive **toward the centre of the turn**. ``phi_y`` is
-positive when the rider leans **out** of the turn, which rolls the bicycle further in (seed
-Fig. 8). Speeds are positive. The same equations hold with signed values: a turn to the other
-side has negative ``R`` (and ``a_n``, ``phi``, ``delta``, ...), and mirroring every lateral
-quantity mirrors the solution. ``T_delta / a_n < 0`` means the rider pushes the handlebar out of
-the turn (counter-steering torque).
+The equations are written turn-relative, as in Cain & Perkins' figures: ``phi``, ``delta``,
+``gamma``, ``alpha``, ``F_y``, ``a_n`` and ``T_delta`` positive toward the centre of a turn with
+``R > 0``, ``phi_y`` positive when the rider leans out of it. At the API boundary (inputs and
+:class:`SteadyTurn`) the signs are ISO 8855 (x forward, y left, z up), as in every singletrack
+result: ``R > 0`` is a **left** turn, so the lateral acceleration, steer angle, ground steer,
+lateral forces and steering torque (about the steer axis, up) are positive in it, and the roll
+(about x, forward) is **negative** (the bicycle leans left): ``roll = -phi``. The rider lean is
+the rider's roll relative to the bicycle, ISO (positive leans right: out of a left turn), which
+is ``phi_y``. Slips and cambers take the tyre laws' convention (:mod:`singletrack.tyres`:
+positive gives a force to the left). A turn to the right has ``R < 0``; mirroring every lateral
+quantity mirrors the solution. ``roll_into_turn`` (positive leaning toward the centre) is the
+turn-relative view. ``T_delta / a_n < 0`` means the rider pushes the handlebar out of the turn
+(counter-steering torque).
 
 Three modes, vectorised over operating points (inputs broadcast together)
 -------------------------------------------------------------------------
@@ -43,11 +47,11 @@ Three modes, vectorised over operating points (inputs broadcast together)
   slip, the steer angle and the ground steer angle (vectorised Newton iterations in ``delta``);
 * :func:`steady_turn` (prediction mode): from ``u``, ``R`` and ``phi_y``.
 
-Every result carries a per-point ``status`` (see :data:`STATUSES`) and ``reason``. Values the
-model cannot give at a point (for example the slip where the tyre law has no answer) are NaN
-there, and only there, with the status saying why; "steer beyond small-angle range" keeps its
-numbers (the equations still evaluate) but flags that the seed's assumption ``delta < 10 deg``
-no longer holds.
+Every result carries a per-point ``status`` from :data:`singletrack.results.STATUSES` and a
+``reason``. Values the model cannot give at a point (for example the slip where the tyre law
+has no answer) are NaN there, and only there, with the status ("infeasible", "not-converged")
+saying why; a steer beyond the small-angle range keeps its numbers and status "ok" with the
+reason "steer beyond small-angle range: ..." (the assumption ``delta < 10 deg`` is stretched).
 """
 
 from __future__ import annotations
@@ -59,9 +63,11 @@ from typing import Any
 import numpy as np
 
 from singletrack.errors import ParameterError
+from singletrack.results import jsonable, unit_key
 from singletrack.tyres.base import TyreModel
 from singletrack.tyres.named import tyre_pair
-from singletrack.vehicles.steady_vehicle import SteadyVehicle, load_steady_vehicle
+from singletrack.vehicles.library import load_steady_vehicle
+from singletrack.vehicles.static_loads import SteadyVehicle
 
 __all__ = [
     "DEFAULT_MAX_STEER",
@@ -83,8 +89,10 @@ STATUS_STEER = "steer beyond small-angle range"
 STATUS_SLIP = "slip beyond tyre law"
 STATUS_INPUT = "non-physical input"
 STATUS_CONVERGENCE = "no convergence"
-#: Every status a point may have, from best to worst.
+#: The model's own findings, from best to worst (the reason of a point starts with one).
 STATUSES = (STATUS_OK, STATUS_STEER, STATUS_CONVERGENCE, STATUS_SLIP, STATUS_INPUT)
+#: Each finding in the one status vocabulary (:data:`singletrack.results.STATUSES`).
+_PUBLIC = ("ok", "ok", "not-converged", "infeasible", "infeasible")
 
 #: Seed 000's model assumption "the steer angles remain small (delta < 10 deg)".
 DEFAULT_MAX_STEER = math.radians(10.0)
@@ -109,8 +117,8 @@ QUANTITY_UNITS: dict[str, str] = {
     "rear_normal_load": "N",
     "steer_torque": "N m",
 }
-_ANGLES = ("roll", "rider_lean", "steer", "ground_steer", "front_camber", "rear_camber")
-_ANGLES += ("front_slip", "rear_slip")
+_ALL_UNITS = {**QUANTITY_UNITS, "roll_into_turn": "rad", "acceleration_index": "N m s^2/m",
+              "steer_per_lateral_acceleration": "rad s^2/m"}  # fmt: skip
 
 
 @dataclasses.dataclass(frozen=True)
@@ -156,48 +164,69 @@ class SteadyTurn:
 
     @property
     def ok(self) -> np.ndarray:
-        """True where the point satisfies the model within its assumptions."""
-        return self.status == STATUS_OK
+        """True where the point satisfies the model within its assumptions (status "ok" and no
+        reason)."""
+        return (self.status == STATUS_OK) & (self.reason == "")
 
     @property
-    def torque_per_lateral_acceleration(self) -> np.ndarray:
-        """``T_delta / a_n``, N m / (m/s^2) (seed 000 Fig. 13)."""
+    def acceleration_index(self) -> np.ndarray:
+        """Steering torque per lateral acceleration ``T_delta / a_n``, N m s^2/m (Cain &
+        Perkins 2012 Fig. 13; Cossalter et al. 2010's acceleration index)."""
         with np.errstate(divide="ignore", invalid="ignore"):
             return self.steer_torque / self.lateral_acceleration
 
+    #: Former name of :attr:`acceleration_index` (see CHANGELOG.md).
+    torque_per_lateral_acceleration = acceleration_index
+
     @property
     def steer_per_lateral_acceleration(self) -> np.ndarray:
-        """``delta / a_n``, rad / (m/s^2) (seed 000 Fig. 14)."""
+        """``delta / a_n``, rad / (m/s^2) (Cain & Perkins 2012 Fig. 14)."""
         with np.errstate(divide="ignore", invalid="ignore"):
             return self.steer / self.lateral_acceleration
 
+    @property
+    def roll_into_turn(self) -> np.ndarray:
+        """Roll toward the centre of the turn, rad (turn-relative: ``-roll sign(R)``)."""
+        return -self.roll * np.sign(self.radius)
+
     def quantities(self) -> dict[str, np.ndarray]:
-        """The physical quantities by name (SI), see :data:`QUANTITY_UNITS`."""
-        return {k: getattr(self, k) for k in QUANTITY_UNITS}
+        """The physical quantities by name (SI, ISO signs), see :data:`QUANTITY_UNITS`."""
+        out = {k: getattr(self, k) for k in QUANTITY_UNITS}
+        out["roll_into_turn"] = self.roll_into_turn
+        out["acceleration_index"] = self.acceleration_index
+        out["steer_per_lateral_acceleration"] = self.steer_per_lateral_acceleration
+        return out
 
-    def to_dict(self, degrees: bool = True) -> dict[str, Any]:
-        """JSON-ready: SI values (scalars for one point, nested lists otherwise), the statuses,
-        and with ``degrees`` a ``<angle>_deg`` copy of every angle."""
-
-        def out(a: np.ndarray) -> Any:
-            return a.item() if a.ndim == 0 else a.tolist()
-
+    def to_dict(self) -> dict[str, Any]:
+        """What ``--json`` prints: each quantity under its unit-named key (angles in degrees,
+        ISO signs), a scalar for one point and nested lists otherwise, with status and reason."""
         result: dict[str, Any] = {
+            "model": "cain2012",
             "mode": self.mode,
             "vehicle": self.vehicle,
             "load_case": self.load_case,
             "tyres": {"front": self.tyres[0], "rear": self.tyres[1]},
-            "units": dict(QUANTITY_UNITS),
-            "status": out(self.status),
-            "reason": out(self.reason),
+            "status": jsonable(self.status),
+            "reason": jsonable(self.reason),
         }
         for key, value in self.quantities().items():
-            result[key] = out(np.asarray(value, dtype=float))
-            if degrees and key in _ANGLES:
-                result[f"{key}_deg"] = out(np.degrees(value))
-        result["torque_per_lateral_acceleration"] = out(self.torque_per_lateral_acceleration)
-        result["steer_per_lateral_acceleration"] = out(self.steer_per_lateral_acceleration)
+            unit = _ALL_UNITS[key]
+            result[unit_key(key, unit)] = jsonable(value, unit)
         return result
+
+    def to_xarray(self) -> Any:
+        """The points as an :class:`xarray.Dataset` (SI units and ISO signs in attributes)."""
+        import xarray as xr
+
+        dims = tuple(f"point_{i}" for i in range(len(self.shape)))
+        data = {k: (dims, np.asarray(v, float), {"units": _ALL_UNITS[k]})
+                for k, v in self.quantities().items()}  # fmt: skip
+        data["status"] = (dims, np.asarray(self.status, dtype=str))
+        data["reason"] = (dims, np.asarray(self.reason, dtype=str))
+        return xr.Dataset(data, attrs={"model": "cain2012", "mode": self.mode,
+                                       "vehicle": self.vehicle, "load_case": self.load_case,
+                                       "tyres": f"{self.tyres[0]}/{self.tyres[1]}",
+                                       "signs": "ISO 8855 (x forward, y left, z up)"})  # fmt: skip
 
 
 class _Status:
@@ -318,8 +347,13 @@ def _result(
     **q: np.ndarray,
 ) -> SteadyTurn:
     shape = st.code.shape
+    q["roll"] = -np.asarray(q["roll"], float)  # turn-relative phi -> ISO roll
     arrays = {k: np.broadcast_to(np.asarray(v, float), shape).copy() for k, v in q.items()}
-    status = st.status
+    names = np.asarray(_PUBLIC, dtype=object)
+    status = names[st.code.reshape(-1)].reshape(shape)
+    steer = st.code == STATUSES.index(STATUS_STEER)
+    if steer.any():
+        st.reason[steer] = [f"{STATUS_STEER}: {r}" for r in st.reason[steer]]
     for a in (*arrays.values(), status, st.reason):
         a.flags.writeable = False  # a frozen result
     return SteadyTurn(
@@ -343,7 +377,7 @@ def steady_turn_forward(
     rider_lean: Any,
     steer: Any,
     *,
-    tyres: Any = "idealized",
+    tyres: Any = "no-slip",
     load_case: str | None = None,
     normal_loads: Any = None,
     max_steer: float = DEFAULT_MAX_STEER,
@@ -357,7 +391,7 @@ def steady_turn_forward(
     Parameters
     ----------
     vehicle : SteadyVehicle, BenchmarkParameters or str
-        Anything :func:`~singletrack.vehicles.steady_vehicle.load_steady_vehicle` accepts.
+        Anything :func:`~singletrack.vehicles.static_loads.load_steady_vehicle` accepts.
     roll, rider_lean, steer : array_like
         ``phi``, ``phi_y``, ``delta`` in rad (turn-relative; broadcast together).
     tyres : str, TyreModel or (front, rear)
@@ -376,7 +410,7 @@ def steady_turn_forward(
     Examples
     --------
     >>> import numpy as np
-    >>> r = steady_turn_forward("mtb-instrumented", np.radians(20.0), 0.0, np.radians(2.0))
+    >>> r = steady_turn_forward("mtb-instrumented", np.radians(-20.0), 0.0, np.radians(2.0))
     >>> str(r.status), round(float(r.radius), 4), round(float(r.speed), 4)
     ('ok', 29.5196, 10.2665)
     >>> round(float(r.steer_torque), 6)
@@ -384,7 +418,7 @@ def steady_turn_forward(
     """
     sv, case, fzf, fzr, tf, tr = _resolve(vehicle, load_case, normal_loads, tyres)
     x = _inputs(roll=roll, rider_lean=rider_lean, steer=steer, fzf=fzf, fzr=fzr)
-    phi, phi_y, delta, fzf, fzr = x["roll"], x["rider_lean"], x["steer"], x["fzf"], x["fzr"]
+    phi, phi_y, delta, fzf, fzr = -x["roll"], x["rider_lean"], x["steer"], x["fzf"], x["fzr"]
     st = _Status(phi.shape)
     eps, l, g, t_c = sv.steer_axis_tilt, sv.wheelbase, sv.g, sv.mechanical_trail
     finite = np.isfinite(phi) & np.isfinite(phi_y) & np.isfinite(delta)
@@ -677,7 +711,7 @@ def steady_turn_from_roll(
     radius: Any,
     roll: Any,
     *,
-    tyres: Any = "idealized",
+    tyres: Any = "no-slip",
     load_case: str | None = None,
     normal_loads: Any = None,
     max_steer: float = DEFAULT_MAX_STEER,
@@ -707,13 +741,13 @@ def steady_turn_from_roll(
     Examples
     --------
     >>> import numpy as np
-    >>> r = steady_turn_from_roll("mtb-instrumented", 5.0, 12.19, np.radians(10.0))
+    >>> r = steady_turn_from_roll("mtb-instrumented", 5.0, 12.19, np.radians(-10.0))  # a left turn: roll < 0 (ISO)
     >>> round(float(np.degrees(r.rider_lean)), 4), round(float(np.degrees(r.steer)), 4)
     (-1.8081, 5.0712)
     """
     sv, case, fzf, fzr, tf, tr = _resolve(vehicle, load_case, normal_loads, tyres)
     x = _inputs(speed=speed, radius=radius, roll=roll, fzf=fzf, fzr=fzr)
-    u, R, phi = x["speed"], x["radius"], x["roll"]
+    u, R, phi = x["speed"], x["radius"], -x["roll"]  # ISO roll -> turn-relative phi
     st = _Status(u.shape)
     _check_speed_radius(st, u, R)
     bad = ~(np.abs(phi) < np.pi / 2)
@@ -746,7 +780,7 @@ def steady_turn(
     radius: Any,
     rider_lean: Any = 0.0,
     *,
-    tyres: Any = "idealized",
+    tyres: Any = "no-slip",
     load_case: str | None = None,
     normal_loads: Any = None,
     max_steer: float = DEFAULT_MAX_STEER,

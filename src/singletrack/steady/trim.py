@@ -2,7 +2,7 @@
 
 For a speed V and one of path radius R, lateral acceleration a_y or roll angle, and a
 longitudinal acceleration a_x, :func:`trim` finds the steady state of a
-:class:`~singletrack.vehicles.cornering.CorneringVehicle` directly from the equilibrium
+:class:`~singletrack.vehicles.description.CorneringVehicle` directly from the equilibrium
 equations (no time simulation, no virtual rider), then splits the rider's steering torque into
 the components of seed 003 Fig. 4.
 
@@ -52,7 +52,7 @@ from typing import Any, Literal
 import numpy as np
 
 from singletrack.errors import ParameterError
-from singletrack.vehicles.cornering import CorneringVehicle
+from singletrack.vehicles.description import CorneringVehicle
 from singletrack.vehicles.derived import derived_quantities
 
 __all__ = ["COMPONENTS", "TrimResult", "trim"]
@@ -707,7 +707,7 @@ def trim(
 
     Examples
     --------
-    >>> from singletrack.vehicles.cornering import load_cornering_vehicle
+    >>> from singletrack.vehicles import load_cornering_vehicle
     >>> r = trim(load_cornering_vehicle("benchmark"), 5.0, radius=20.0)
     >>> str(r.status), round(float(r.steer_torque), 4)
     ('converged', -0.1058)

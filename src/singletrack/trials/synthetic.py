@@ -17,7 +17,7 @@ import numpy as np
 
 from singletrack.steady.simple import steady_turn
 from singletrack.trials.format import TrialBicycle, TrialMeta
-from singletrack.vehicles.steady_vehicle import LoadCase, SteadyVehicle
+from singletrack.vehicles.static_loads import LoadCase, SteadyVehicle
 
 __all__ = ["MTB_TRIAL_BICYCLE", "seed000_protocol", "steady_vehicle_of", "synthetic_trial"]
 

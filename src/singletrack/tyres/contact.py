@@ -65,6 +65,10 @@ class ContactTyre(Protocol):
         """Forces and moments at the given slips, camber, load and speed."""
         ...
 
+    def relaxation_length(self, normal_load: Any, speed: Any) -> np.ndarray:
+        """Lateral relaxation length, m (NaN where the data give none; 0 without slip)."""
+        ...
+
 
 def _check_positive(name: str, field: str, value: float) -> None:
     if not (np.isfinite(value) and value >= 0):
@@ -91,6 +95,10 @@ class NoSlipContact:
     def __post_init__(self) -> None:
         _check_positive(self.name, "longitudinal_stiffness", self.longitudinal_stiffness)
         _check_positive(self.name, "rolling_resistance_arm", self.rolling_resistance_arm)
+
+    def relaxation_length(self, normal_load: Any = None, speed: Any = 0.0) -> np.ndarray:
+        """0 m: a tyre without slip builds its force at once."""
+        return np.zeros(np.broadcast_shapes(np.shape(normal_load), np.shape(speed)))
 
     def contact_forces(self, kappa: Any, alpha: Any, gamma: Any, normal_load: Any,
                        speed: Any) -> ContactForces:  # fmt: skip
@@ -122,8 +130,14 @@ class LinearContact:
     c_twist: float = 0.0
     rolling_resistance_arm: float = 0.0
     c_kappa: float = DEFAULT_LONGITUDINAL_STIFFNESS
+    relaxation: float = np.nan  # lateral relaxation length, m, where the data give one
     name: str = "linear"
     no_slip: bool = False
+
+    def relaxation_length(self, normal_load: Any = None, speed: Any = 0.0) -> np.ndarray:
+        """The ``relaxation`` field, m (NaN: not given)."""
+        return np.full(np.broadcast_shapes(np.shape(normal_load), np.shape(speed)),
+                       self.relaxation)  # fmt: skip
 
     def __post_init__(self) -> None:
         for field in ("c_alpha", "c_kappa"):
@@ -164,84 +178,11 @@ class LateralLawContact:
         zero = np.zeros_like(k)
         return ContactForces(Fx=self.c_kappa * n * k, Fy=fy, Mz=zero, My=zero)
 
+    def relaxation_length(self, normal_load: Any = None, speed: Any = 0.0) -> np.ndarray:
+        return np.asarray(self.law.relaxation_length(normal_load, speed), float)  # type: ignore[attr-defined]
+
     @classmethod
     def wrap(cls, law: TyreModel) -> ContactTyre:
         if not np.all(np.isfinite(law.cornering_stiffness(1000.0))):
             return NoSlipContact(name=law.name)
         return cls(law)
-
-
-#: Named contact laws for vehicle files and the CLI's ``--tyre``. Factories take the wheel
-#: ("front" or "rear") so that a named set can give each wheel its own coefficients. The Magic
-#: Formula module adds its laws here on import.
-CONTACT_TYRES: dict[str, Any] = {
-    "no-slip": lambda wheel: NoSlipContact(),
-}
-
-
-def _seed000(name: str) -> Any:
-    def make(wheel: str) -> ContactTyre:
-        from singletrack.tyres.named import tyre_model
-
-        return LateralLawContact.wrap(tyre_model(name))
-
-    return make
-
-
-for _name in ("idealized", "roland", "sharp"):
-    CONTACT_TYRES[_name] = _seed000(_name)
-
-
-def contact_tyre(spec: Any, wheel: str, source: str = "tyre") -> ContactTyre:
-    """A contact law from a name (:data:`CONTACT_TYRES`), a table ``{model = "linear", ...}``
-    with :class:`LinearContact`'s fields, or a :class:`ContactTyre` instance.
-
-    Examples
-    --------
-    >>> contact_tyre("no-slip", "front").no_slip
-    True
-    >>> contact_tyre({"model": "linear", "c_alpha": 14.3, "c_gamma": 1.0}, "rear").name
-    'linear'
-    """
-    _ensure_registered()
-    if isinstance(spec, ContactTyre):
-        return spec
-    if isinstance(spec, str):
-        key = spec.strip().lower()
-        if key not in CONTACT_TYRES:
-            raise ParameterError(
-                f"{source}: tyre {spec!r}: expected one of {', '.join(sorted(CONTACT_TYRES))} "
-                'or a table {model = "linear", c_alpha = ..., c_gamma = ...}'
-            )
-        return CONTACT_TYRES[key](wheel)
-    if isinstance(spec, dict):
-        fields = dict(spec)
-        model = str(fields.pop("model", "linear"))
-        if model == "no-slip":
-            return NoSlipContact(**fields)
-        if model != "linear":
-            raise ParameterError(f"{source}: tyre model {model!r}: expected 'linear' or "
-                                 "'no-slip' in a table (or a named law)")  # fmt: skip
-        known = {f.name for f in dataclasses.fields(LinearContact)} - {"no_slip"}
-        unknown = sorted(set(fields) - known)
-        if unknown:
-            raise ParameterError(f"{source}: unknown linear tyre field(s) {unknown}: expected "
-                                 f"some of {sorted(known)}")  # fmt: skip
-        try:
-            return LinearContact(**fields)
-        except TypeError as exc:
-            raise ParameterError(f"{source}: linear tyre: {exc}") from None
-    raise ParameterError(f"{source}: tyre {spec!r}: expected a name or a table")
-
-
-def _ensure_registered() -> None:
-    """Import the optional laws that register themselves in :data:`CONTACT_TYRES`."""
-    import singletrack.tyres.magic_formula  # noqa: F401
-
-
-__all__ += ["CONTACT_TYRES", "contact_tyre"]
-
-
-# the Magic-Formula laws register themselves; import them now so that the registry is complete
-# whichever module a user imports first (they only need the names defined above)
-_ensure_registered()

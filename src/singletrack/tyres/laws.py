@@ -62,7 +62,11 @@ class Idealized:
     (inf, 0.0)
     """
 
-    name: str = "idealized"
+    name: str = "no-slip"
+
+    def relaxation_length(self, normal_load: Any = None, speed: Any = 0.0) -> np.ndarray:
+        """0 m: a tyre without slip builds its force at once."""
+        return np.zeros(np.broadcast_shapes(np.shape(normal_load), np.shape(speed)))
 
     def cornering_stiffness(self, normal_load: Any) -> np.ndarray:
         return np.full(np.shape(normal_load), np.inf)
@@ -163,12 +167,16 @@ class Linear:
     @classmethod
     def sharp(cls, **limits: Any) -> Linear:
         """Sharp's set of seed 000 Table 1 (aligning moment neglected, as in the seed)."""
-        return cls(14.325, 1.0, 0.0, name="sharp", **limits)
+        return cls(14.325, 1.0, 0.0, name="cain2012-sharp", **limits)
 
     @classmethod
     def fixed(cls, cornering_stiffness: float, camber_stiffness: float, **kw: Any) -> Linear:
         """Stiffnesses in N/rad that do not depend on the load."""
         return cls(cornering_stiffness, camber_stiffness, 0.0, False, **kw)
+
+    def relaxation_length(self, normal_load: Any = None, speed: Any = 0.0) -> np.ndarray:
+        """NaN: Cain & Perkins (2012) Table 1 gives no relaxation length."""
+        return np.full(np.broadcast_shapes(np.shape(normal_load), np.shape(speed)), np.nan)
 
     def _scale(self, fz: np.ndarray) -> np.ndarray:
         if not self.load_proportional:

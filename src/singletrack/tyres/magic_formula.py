@@ -134,8 +134,9 @@ Examples
 >>> f = front.contact_forces(0.0, 0.02, 0.3, 1100.0, 20.0)
 >>> round(float(f.Fy), 1), round(float(f.Mz), 3), round(float(f.My), 2)
 (636.5, 3.931, 3.3)
->>> contact_tyre("sharp-limebeer", "rear").name
-'sharp-limebeer-rear'
+>>> from singletrack.tyres.registry import contact_tyre
+>>> contact_tyre("sharp-limebeer-2001", "rear").name
+'sharp-limebeer-2001-rear'
 """
 
 from __future__ import annotations
@@ -154,11 +155,9 @@ import numpy as np
 from singletrack.errors import DataFormatError, ParameterError
 from singletrack.tyres.base import broadcast_inputs
 from singletrack.tyres.contact import (
-    CONTACT_TYRES,
     DEFAULT_LONGITUDINAL_STIFFNESS,
     ContactForces,
     LinearContact,
-    contact_tyre,
 )
 
 if sys.version_info >= (3, 11):
@@ -305,6 +304,7 @@ class MagicFormulaMC:
     nominal_load: float
     rolling_resistance: float = DEFAULT_ROLLING_RESISTANCE
     aligning_radius: float | None = None
+    relaxation: tuple[float, ...] = ()
     name: str = "mf-mc"
     no_slip: bool = False
 
@@ -353,6 +353,7 @@ class MagicFormulaMC:
             "unloaded_radius": table["radius"],
             "crown_radius": table["crown_radius"],
             "nominal_load": table["fzo"],
+            "relaxation": tuple(float(c) for c in table.get("relaxation", ())),
             "name": "mf-mc-" + "-".join(set_name.split("_")[:3]),
         }
         fields.update(overrides)
@@ -464,6 +465,21 @@ class MagicFormulaMC:
         dfz = fz / self.nominal_load - 1.0
         return np.where(fz > 0, (self._c("pky6") + self._c("pky7") * dfz) * fz, 0.0)
 
+    def relaxation_length(self, normal_load: Any, speed: Any = 0.0) -> np.ndarray:
+        """Lateral relaxation length, m: ``K_ya0 (c0 + c1 V + c2 V^2)`` with the set's
+        ``relaxation`` coefficients (Evangelou 2004); NaN if the set has none.
+
+        Examples
+        --------
+        >>> round(float(mf_mc("front").relaxation_length(1100.0, 20.0)), 4)
+        0.1783
+        """
+        fz, v = broadcast_inputs(normal_load, speed)
+        if len(self.relaxation) != 3:
+            return np.full(fz.shape, np.nan)
+        c0, c1, c2 = self.relaxation
+        return self.cornering_stiffness(fz) * (c0 + c1 * v + c2 * v * v)
+
     def longitudinal_stiffness(self, normal_load: Any) -> np.ndarray:
         """``K_xk`` (N per unit slip): ``dFx/dkappa`` at zero slip."""
         fz = np.asarray(normal_load, dtype=float)
@@ -543,7 +559,8 @@ class SharpLimebeerContact:
     rolling_resistance: float = DEFAULT_ROLLING_RESISTANCE
     c_kappa: float = DEFAULT_LONGITUDINAL_STIFFNESS
     saturate: bool = True
-    name: str = "sharp-limebeer"
+    relaxation: float = math.nan
+    name: str = "sharp-limebeer-2001"
     no_slip: bool = False
 
     def __post_init__(self) -> None:
@@ -569,7 +586,8 @@ class SharpLimebeerContact:
             for f in ("C_Fa", "C_Fg", "C_Mg", "t_p", "p_ag", "p_gg", "q_aa", "q_gg", "n_a", "n_g")
         }
         fields.update(reference_load=table["static_load"], wheel_radius=table["wheel_radius"],
-                      name=f"sharp-limebeer-{key}")  # fmt: skip
+                      relaxation=table.get("relaxation_length", math.nan),
+                      name=f"sharp-limebeer-2001-{key}")  # fmt: skip
         fields.update(overrides)
         return cls(**fields)
 
@@ -596,6 +614,18 @@ class SharpLimebeerContact:
                       kappa: Any = 0.0) -> np.ndarray:  # fmt: skip
         """``Fy`` (N) at slip ``alpha``, camber ``gamma`` (rad) and load (N)."""
         return self.contact_forces(kappa, alpha, gamma, normal_load, 0.0).Fy
+
+    def relaxation_length(self, normal_load: Any = None, speed: Any = 0.0) -> np.ndarray:
+        """Lateral relaxation length, m: the table's constant (0.25 m for both tyres).
+
+        Examples
+        --------
+        >>> float(sharp_limebeer("front").relaxation_length())
+        0.25
+        """
+        shape = np.broadcast_shapes(np.shape(normal_load) if normal_load is not None else (),
+                                    np.shape(speed))  # fmt: skip
+        return np.full(shape, self.relaxation)
 
     def cornering_stiffness(self, normal_load: Any, gamma: Any = 0.0) -> np.ndarray:
         """``dFy/dalpha`` at zero slip: ``C_Fa (Fz / Fz_ref) / (1 + p_ag gamma^2)``, N/rad."""
@@ -635,6 +665,8 @@ def lateral_force(tyre: Any, alpha: Any, gamma: Any, normal_load: Any, kappa: An
     [0.0, 764.5]
     """
     if isinstance(tyre, str):
+        from singletrack.tyres.registry import contact_tyre
+
         tyre = contact_tyre(tyre, "front")
     return np.asarray(tyre.contact_forces(kappa, alpha, gamma, normal_load, speed).Fy, float)
 
@@ -675,16 +707,3 @@ def mf_mc_linearised(wheel: str) -> LinearContact:
         rolling_resistance_arm=float(law.contact_forces(0.0, 0.0, 0.0, fz, 10.0).My) / fz,
         name=f"mf-mc-linearised-{wheel}",
     )
-
-
-def _register() -> None:
-    """Add the named laws to :data:`~singletrack.tyres.contact.CONTACT_TYRES`."""
-    CONTACT_TYRES["mf-mc"] = mf_mc
-    CONTACT_TYRES["magic-formula"] = mf_mc  # the issue's name for it
-    CONTACT_TYRES["linear"] = mf_mc_linearised
-    CONTACT_TYRES["mf-mc-front-120-70"] = lambda wheel: mf_mc("front")
-    CONTACT_TYRES["mf-mc-rear-180-55"] = lambda wheel: mf_mc("rear")
-    CONTACT_TYRES["sharp-limebeer"] = sharp_limebeer
-
-
-_register()

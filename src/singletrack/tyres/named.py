@@ -1,4 +1,5 @@
-"""Tyre laws by name (the CLI's ``--tyre``) and a per-wheel pair from any tyre specification."""
+"""Lateral tyre laws by name for the simple steady model, and a per-wheel pair from any tyre
+specification (names from :mod:`singletrack.tyres.registry`)."""
 
 from __future__ import annotations
 
@@ -7,47 +8,31 @@ from typing import Any
 
 from singletrack.errors import ParameterError
 from singletrack.tyres.base import TyreModel
-from singletrack.tyres.laws import Idealized, Linear
+from singletrack.tyres.registry import TYRES, lateral_tyre
 
 __all__ = ["TYRE_MODEL_NAMES", "TyreSpec", "tyre_model", "tyre_pair"]
 
-#: The named tyre sets of seed 000 Table 1.
-TYRE_MODEL_NAMES: tuple[str, ...] = ("idealized", "roland", "sharp")
+#: The named lateral laws (Cain & Perkins 2012 Table 1) the simple steady model takes.
+TYRE_MODEL_NAMES: tuple[str, ...] = tuple(n for n, e in TYRES.items() if e.lateral is not None)
 
 #: A tyre specification: a name, one law for both wheels, or a (front, rear) pair of either.
 TyreSpec = str | TyreModel | Sequence[str | TyreModel]
 
 
 def tyre_model(name: str) -> TyreModel:
-    """The named tyre set of seed 000 Table 1 (``idealized``, ``roland`` or ``sharp``).
+    """The named lateral law of Cain & Perkins (2012) Table 1 (``no-slip``, ``roland`` or
+    ``cain2012-sharp``; former names such as ``idealized`` and ``sharp`` are accepted).
 
     Examples
     --------
-    >>> tyre_model("sharp").name
-    'sharp'
+    >>> tyre_model("cain2012-sharp").name
+    'cain2012-sharp'
     >>> tyre_model("michelin")  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    singletrack.errors.ParameterError: tyre 'michelin': expected one of idealized, roland, sharp ...
+    singletrack.errors.ParameterError: tyre: tyre 'michelin': expected one of no-slip, roland, ...
     """
-    key = str(name).strip().lower()
-    if key in ("idealized", "idealised", "ideal"):
-        return Idealized()
-    if key == "roland":
-        return Linear.roland()
-    if key == "sharp":
-        return Linear.sharp()
-    raise ParameterError(
-        f"tyre {name!r}: expected one of {', '.join(TYRE_MODEL_NAMES)} (or a TyreModel instance)"
-    )
-
-
-def _one(spec: Any) -> TyreModel:
-    if isinstance(spec, str):
-        return tyre_model(spec)
-    if isinstance(spec, TyreModel):
-        return spec
-    raise ParameterError(f"tyre {spec!r}: expected a tyre name or a TyreModel instance")
+    return lateral_tyre(name)
 
 
 def tyre_pair(spec: Any) -> tuple[TyreModel, TyreModel]:
@@ -57,14 +42,14 @@ def tyre_pair(spec: Any) -> tuple[TyreModel, TyreModel]:
     --------
     >>> [t.name for t in tyre_pair("roland")]
     ['roland', 'roland']
-    >>> [t.name for t in tyre_pair(("sharp", "idealized"))]
-    ['sharp', 'idealized']
+    >>> [t.name for t in tyre_pair(("cain2012-sharp", "no-slip"))]
+    ['cain2012-sharp', 'no-slip']
     """
     if isinstance(spec, (str, TyreModel)):
-        tyre = _one(spec)
+        tyre = lateral_tyre(spec)
         return tyre, tyre
     if isinstance(spec, Sequence) and len(spec) == 2:
-        return _one(spec[0]), _one(spec[1])
+        return lateral_tyre(spec[0]), lateral_tyre(spec[1])
     raise ParameterError(
         f"tyres = {spec!r}: expected a tyre name, a TyreModel or a (front, rear) pair"
     )

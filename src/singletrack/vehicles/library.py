@@ -1,64 +1,44 @@
-"""The built-in vehicle library and the one function that resolves a vehicle name or path."""
+"""The built-in vehicles, one catalogue, and the one loader: :func:`load_vehicle`.
+
+Every source loads to one :class:`~singletrack.vehicles.description.Vehicle`:
+
+* a built-in by name (``builtin_vehicles()`` lists them all, bicycles and motorcycles alike);
+* a benchmark TOML file (``[benchmark]`` table), a full vehicle TOML file (``kind = "cornering"``:
+  bodies, tyres, upper body, aerodynamics), a geometry-and-loads TOML file (``kind = "steady"``);
+* a BicycleParameters ``*Benchmark.txt`` file;
+* a :class:`Vehicle`, a :class:`BenchmarkParameters` or a :class:`StaticLoads` object.
+
+Measured data that break a check real measurements routinely break (the triangle inequality of
+principal moments) load with one :class:`~singletrack.errors.MeasurementWarning` per check;
+``strict=True`` makes them errors.
+"""
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import os
+import warnings
 from importlib import resources
 from pathlib import Path
+from typing import Any
 
-from singletrack.errors import UnknownVehicleError
-from singletrack.vehicles.io import (
-    read_benchmark_txt,
-    read_rider_txt,
-    read_toml,
-    read_vehicle_file,
-)
+from singletrack.errors import MeasurementWarning, ParameterError, UnknownVehicleError
+from singletrack.vehicles.description import Vehicle, read_cornering_toml
+from singletrack.vehicles.io import read_benchmark_txt, read_rider_txt, read_toml
 from singletrack.vehicles.parameters import BenchmarkParameters
 from singletrack.vehicles.rider import add_rider
+from singletrack.vehicles.static_loads import StaticLoads, read_steady_toml
 
 __all__ = [
-    "KNOWN_INCONSISTENCIES",
     "RIDER_COMBINATIONS",
+    "as_benchmark",
     "builtin_vehicles",
     "is_builtin",
+    "load_cornering_vehicle",
+    "load_steady_vehicle",
     "load_vehicle",
-    "steady_catalogue",
 ]
-
-#: Measured sets that break a physical check, loaded with that check waived. The violation is
-#: real data, reported here and in docs/reproduction-notes.md, not silently repaired.
-KNOWN_INCONSISTENCIES: dict[str, dict[str, str]] = {
-    "browser": {
-        "triangle_inequality": (
-            "BicycleParameters' measured Browser rear frame has principal moments 0.481, 0.806 "
-            "and 1.316 kg m^2 (IByy): 1.316 > 0.481 + 0.806 by 0.030 kg m^2, about 7 times "
-            "the stated IByy uncertainty; no rigid body has such an inertia."
-        ),
-    },
-    "yellow": {
-        "triangle_inequality": (
-            "The measured Yellow front frame has principal moments 0.0261, 0.1200 and 0.1484 "
-            "kg m^2: 0.1484 > 0.0261 + 0.1200 by 0.0023 kg m^2 (1.5 %), within about one "
-            "stated IHyy uncertainty (0.0025)."
-        ),
-    },
-    "yellowrev": {
-        "triangle_inequality": (
-            "The measured Yellowrev (reversed fork) front frame has principal moments 0.0269, "
-            "0.1195 and 0.1499 kg m^2: 0.1499 > 0.0269 + 0.1195 by 0.0035 kg m^2 (2.3 %), "
-            "about 1.4 stated IHyy uncertainties (0.0025)."
-        ),
-    },
-    "tms": {
-        "point_bodies": (
-            "The two-mass-skate (Kooijman et al. 2011, Science 332:339): zero-radius massless "
-            "wheels (skates) and point masses, so masses, radii and inertias are zero by design. "
-            "BicycleParameters' own model returns NaN for it (IRyy/rR = 0/0); singletrack takes "
-            "the limit 0 for a wheel without spin inertia."
-        ),
-    },
-}
 
 #: Rider files (BicycleParameters riders/Jason) and the bicycle each was measured on.
 RIDER_COMBINATIONS: dict[str, tuple[str, str]] = {
@@ -67,133 +47,208 @@ RIDER_COMBINATIONS: dict[str, tuple[str, str]] = {
     "rigid-jason": ("rigid", "JasonRigidBenchmark.txt"),
 }
 
+#: The kinds of built-in, as :func:`builtin_vehicles` filters them.
+KINDS = ("benchmark", "steady", "cornering")
+
 
 def _library_dir() -> Path:
     return Path(str(resources.files("singletrack.vehicles") / "library"))
 
 
+def _toml_kind(path: Path) -> str:
+    """``"steady"``, ``"cornering"`` or ``"benchmark"`` (no ``kind`` key) of a TOML file."""
+    from singletrack.vehicles.static_loads import _read_toml_dict
+
+    kind = _read_toml_dict(path).get("kind", "benchmark")
+    if kind not in KINDS:
+        raise ParameterError(f"{path}: field 'kind' = {kind!r}: expected 'steady', 'cornering', "
+                             "or no kind (a benchmark file)")  # fmt: skip
+    return str(kind)
+
+
 @functools.lru_cache(maxsize=1)
-def _catalogue() -> dict[str, Path]:
+def _catalogue() -> dict[str, tuple[str, Path]]:
+    """Every built-in: name -> (kind, file)."""
     lib = _library_dir()
-    found: dict[str, Path] = {}
+    found: dict[str, tuple[str, Path]] = {}
     for path in sorted(lib.glob("*.toml")):
-        # steady- and cornering-kind files are catalogued apart
-        if path.stem not in steady_catalogue() and not _is_cornering(path):
-            found[path.stem] = path
+        found[path.stem] = (_toml_kind(path), path)
     for path in sorted((lib / "bicycleparameters").glob("*Benchmark.txt")):
         if path.name.startswith("Jason"):
             continue  # rider files: combined with their bicycle below
-        found[path.name.removesuffix("Benchmark.txt").lower()] = path
+        found[path.name.removesuffix("Benchmark.txt").lower()] = ("benchmark", path)
     for name, (_, rider_file) in RIDER_COMBINATIONS.items():
-        found[name] = lib / "bicycleparameters" / rider_file
+        found[name] = ("benchmark", lib / "bicycleparameters" / rider_file)
     return found
 
 
-def _is_cornering(path: Path) -> bool:
-    from singletrack.vehicles.cornering import is_cornering_file
-
-    return is_cornering_file(path)
-
-
-@functools.lru_cache(maxsize=1)
-def steady_catalogue() -> dict[str, Path]:
-    """Built-in steady-kind files (``kind = "steady"``: geometry and static loads only), by name.
-
-    They are read by :func:`singletrack.vehicles.steady_vehicle.load_steady_vehicle`, not by
-    :func:`load_vehicle` (they hold no benchmark parameters).
-    """
-    from singletrack.vehicles.steady_vehicle import is_steady_file
-
-    return {p.stem: p for p in sorted(_library_dir().glob("*.toml")) if is_steady_file(p)}
-
-
 def is_builtin(name: str) -> bool:
-    """True if ``name`` is a built-in vehicle of either kind."""
-    return name in _catalogue() or name in steady_catalogue()
+    """True if ``name`` is a built-in vehicle."""
+    return name in _catalogue()
 
 
 def builtin_vehicles(kind: str | None = None) -> dict[str, str]:
     """Names of the built-in vehicles, each with its one-line description.
 
-    ``kind``: ``"benchmark"`` (full benchmark parameter sets, for :func:`load_vehicle`),
-    ``"steady"`` (geometry and static loads only, for ``load_steady_vehicle``), ``"cornering"``
-    (motorcycles for the trim, for ``load_cornering_vehicle``), or ``None`` for all;
-    steady-kind descriptions start with ``[steady]``, cornering-kind ones with ``[cornering]``.
+    ``kind``: ``"benchmark"`` (benchmark parameter sets), ``"steady"`` (geometry and static
+    loads only), ``"cornering"`` (full descriptions: motorcycles with tyres, rider and
+    aerodynamics), or ``None`` for all; descriptions of the last two start with ``[steady]``
+    and ``[cornering]``. Every one loads with :func:`load_vehicle`.
 
     Examples
     --------
     >>> names = builtin_vehicles()
-    >>> {"benchmark", "rsb1", "ezrsb", "browser", "mtb-instrumented"} <= set(names)
+    >>> {"benchmark", "rsb1", "browser", "mtb-instrumented", "sharp-limebeer-tourer"} <= set(names)
     True
     >>> "mtb-instrumented" in builtin_vehicles("benchmark")
     False
     """
-    if kind not in (None, "benchmark", "steady", "cornering"):
+    if kind not in (None, *KINDS):
         raise UnknownVehicleError(
             f"kind = {kind!r}: expected 'benchmark', 'steady', 'cornering' or None"
         )
     found: dict[str, str] = {}
-    if kind in (None, "benchmark"):
-        found.update({name: load_vehicle(name).description for name in _catalogue()})
-    if kind in (None, "steady"):
-        from singletrack.vehicles.steady_vehicle import read_steady_toml
-
-        for name, path in steady_catalogue().items():
-            found[name] = f"[steady] {read_steady_toml(path).description}"
-    if kind in (None, "cornering"):
-        from singletrack.vehicles.cornering import cornering_catalogue, read_cornering_toml
-
-        for name, path in cornering_catalogue().items():
-            found[name] = f"[cornering] {read_cornering_toml(path).description}"
+    for name, (k, _) in _catalogue().items():
+        if kind in (None, k):
+            desc = _load_builtin(name).description
+            found[name] = desc if k == "benchmark" else f"[{k}] {desc}"
     return found
 
 
 @functools.lru_cache(maxsize=64)
-def _load_builtin(name: str) -> BenchmarkParameters:
-    path = _catalogue()[name]
+def _load_builtin(name: str) -> Vehicle:
+    kind, path = _catalogue()[name]
+    source = f"built-in:{name}"
     if name in RIDER_COMBINATIONS:
         bike_name = RIDER_COMBINATIONS[name][0]
-        return add_rider(
-            _load_builtin(bike_name),
+        bicycle = add_rider(
+            _load_builtin(bike_name).benchmark(),
             read_rider_txt(path),
             name=name,
             description=f"BicycleParameters '{bike_name}' with rider Jason ({path.name})",
         )
-    waive = tuple(KNOWN_INCONSISTENCIES.get(name, {}))
-    vehicle = read_toml(path, waive) if path.suffix == ".toml" else read_benchmark_txt(path, waive)
+        return Vehicle.from_benchmark(dataclasses.replace(bicycle, source=source))
+    if kind == "steady":
+        loads = read_steady_toml(path)
+        return Vehicle.from_static_loads(dataclasses.replace(loads, name=name, source=source))
+    if kind == "cornering":
+        v = read_cornering_toml(path)
+        return dataclasses.replace(v, source=source, name=name)
+    bicycle = read_toml(path) if path.suffix == ".toml" else read_benchmark_txt(path)
     # built-ins are named by their library key, and their source is the library file
-    return BenchmarkParameters(
-        values=vehicle.values,
-        name=name,
-        description=vehicle.description,
-        source=f"built-in:{name}",
-        uncertainties=vehicle.uncertainties,
-        notes=vehicle.notes,
-        waived=vehicle.waived,
+    return Vehicle.from_benchmark(dataclasses.replace(bicycle, name=name, source=source))
+
+
+def _read_file(path: Path) -> Vehicle:
+    suffix = path.suffix.lower()
+    if suffix == ".toml":
+        kind = _toml_kind(path)
+        if kind == "steady":
+            return Vehicle.from_static_loads(read_steady_toml(path))
+        if kind == "cornering":
+            return read_cornering_toml(path)
+        return Vehicle.from_benchmark(read_toml(path))
+    if suffix == ".txt":
+        return Vehicle.from_benchmark(read_benchmark_txt(path))
+    from singletrack.errors import DataFormatError
+
+    raise DataFormatError(
+        f"{path}: unknown vehicle file type {path.suffix!r}: expected .toml or *Benchmark.txt"
     )
 
 
-def load_vehicle(name_or_path: str | os.PathLike[str]) -> BenchmarkParameters:
-    """A built-in vehicle by name, or a vehicle file (``.toml`` or ``*Benchmark.txt``) by path.
+def _report(vehicle: Vehicle, strict: bool) -> Vehicle:
+    """Raise (strict) or warn once per measurement inconsistency of the data."""
+    found = vehicle.measurement_warnings
+    if found and strict:
+        raise ParameterError(f"{found[0]} (--strict / strict=True: measurement inconsistencies "
+                             "are errors)")  # fmt: skip
+    for message in found:
+        warnings.warn(message, MeasurementWarning, stacklevel=3)
+    return vehicle
+
+
+def load_vehicle(
+    name_or_path: str | os.PathLike[str] | Vehicle | BenchmarkParameters | StaticLoads,
+    *,
+    strict: bool = False,
+) -> Vehicle:
+    """A vehicle: a built-in by name, a vehicle file by path, or a vehicle object.
+
+    Parameters
+    ----------
+    name_or_path : str, path, Vehicle, BenchmarkParameters or StaticLoads
+        A name from :func:`builtin_vehicles`, a ``.toml`` (any kind) or ``*Benchmark.txt``
+        file, or an object (returned as a :class:`Vehicle`).
+    strict : bool
+        Raise :class:`~singletrack.errors.ParameterError` on a measurement inconsistency
+        (the triangle inequality of principal moments) instead of warning.
 
     Examples
     --------
     >>> load_vehicle("rsb1")["w"]
     1.09
+    >>> load_vehicle("mtb-instrumented").has_bodies, load_vehicle("sharp-limebeer-tourer").has_bodies
+    (False, True)
+    >>> load_vehicle("yellowrev", strict=True)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    singletrack.errors.ParameterError: built-in:yellowrev: field 'IHxx, IHzz, IHxz': the front frame's ... 0.149946 > 0.119512 + 0.0269302 kg m^2 by 0.0035 kg m^2 ...
     """
+    if isinstance(name_or_path, Vehicle):
+        return _report(name_or_path, strict)
+    if isinstance(name_or_path, BenchmarkParameters):
+        return _report(Vehicle.from_benchmark(name_or_path), strict)
+    if isinstance(name_or_path, StaticLoads):
+        return Vehicle.from_static_loads(name_or_path)
     key = str(name_or_path)
     if key in _catalogue():
-        return _load_builtin(key)
-    if key in steady_catalogue():
-        raise UnknownVehicleError(
-            f"vehicle {key!r} is a steady-kind built-in (geometry and static wheel loads only, "
-            "no benchmark parameters): expected a benchmark vehicle here; use "
-            "load_steady_vehicle or `singletrack steady`"
-        )
+        return _report(_load_builtin(key), strict)
     path = Path(key)
     if path.exists():
-        return read_vehicle_file(path)
+        return _report(_read_file(path), strict)
     raise UnknownVehicleError(
         f"vehicle {key!r}: neither a built-in vehicle ({', '.join(_catalogue())}) "
         "nor an existing .toml or *Benchmark.txt file"
     )
+
+
+def as_benchmark(vehicle: Any, purpose: str = "the linear model") -> BenchmarkParameters:
+    """The benchmark (Whipple) parameters of any vehicle (a name, file or object), a
+    motorcycle's upper body lumped into its rear frame; one-line error if it has no bodies.
+
+    Examples
+    --------
+    >>> round(as_benchmark("sharp-limebeer-tourer")["mB"], 1)
+    254.1
+    """
+    if isinstance(vehicle, BenchmarkParameters):
+        return vehicle
+    return load_vehicle(vehicle).require_bodies(purpose).benchmark()
+
+
+def load_cornering_vehicle(name_or_path: Any, tyre: str | None = None) -> Vehicle:
+    """Former name: :func:`load_vehicle`, with ``tyre`` (a tyre-law name) on both wheels.
+
+    Examples
+    --------
+    >>> load_cornering_vehicle("benchmark").front_crown_radius
+    0.0
+    """
+    v = load_vehicle(name_or_path)
+    return v.with_tyres(tyre) if tyre else v
+
+
+def load_steady_vehicle(name_or_path: Any) -> StaticLoads:
+    """Former name: the geometry and static loads of any vehicle (``load_vehicle(x).static_loads()``).
+
+    Examples
+    --------
+    >>> load_steady_vehicle("mtb-instrumented").loads()
+    (267.0, 508.0)
+    >>> load_steady_vehicle("benchmark").default_load_case
+    'static'
+    """
+    if isinstance(name_or_path, StaticLoads):
+        return name_or_path
+    return load_vehicle(name_or_path).static_loads()

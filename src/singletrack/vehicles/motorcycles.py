@@ -1,11 +1,11 @@
 """Motorcycle multibody data lumped into cornering vehicles (the benchmark's four bodies).
 
 A motorcycle data set lists its bodies one by one (main frame, rider parts, swing arm, steering
-head, fork, wheels). :class:`~singletrack.vehicles.cornering.CorneringVehicle` has the shape of
+head, fork, wheels). :class:`~singletrack.vehicles.description.CorneringVehicle` has the shape of
 Meijaard et al. (2007) extended for cornering: rear wheel R, rear frame B (with the rigid parts of
 the rider and the suspension locked at its static trim), front frame H (everything that steers
 but does not spin), front wheel F, plus the rider's upper body as its own
-:class:`~singletrack.vehicles.cornering.UpperBody`. This module puts each body where its data
+:class:`~singletrack.vehicles.description.UpperBody`. This module puts each body where its data
 say, in the benchmark axes (origin at the rear contact point, **x forward, z down**, inertias
 about each body's own mass centre, ``Ixz`` the tensor entry), and combines bodies with the
 parallel-axis theorem (:func:`combine_bodies`)::
@@ -65,9 +65,9 @@ The file's coordinates are already benchmark axes (x forward from the rear conta
   48.5 %). The file's loads do not follow from its own bodies (they would need the mass centre
   at x = 0.632 m and 25.8 kg less mass); they are reported, not used.
 * Aerodynamics: ``CdA = 0.312``, ``ClA = 0.114`` m^2 at ``aero_centre_of_pressure``; the file
-  gives no air density: 1.2 kg/m^3 (the :class:`~singletrack.vehicles.cornering.Aerodynamics`
+  gives no air density: 1.2 kg/m^3 (the :class:`~singletrack.vehicles.description.Aerodynamics`
   default).
-* Tyres: ``"sharp-limebeer"`` (the file's simplified Magic Formula) on both wheels; crown radii
+* Tyres: ``"sharp-limebeer-2001"`` (the file's simplified Magic Formula) on both wheels; crown radii
   0.049 (front) and 0.070 m (rear). Unused: suspension springs and dampers (locked), frame
   twist, steering damper, the pick-up points of the springs and of the steer/suspension joint.
 
@@ -132,7 +132,7 @@ The built-in library files (``library/sharp-limebeer-tourer.toml``, ``bikesim-bi
 
 Examples
 --------
->>> from singletrack.vehicles.cornering import load_cornering_vehicle
+>>> from singletrack.vehicles import load_cornering_vehicle
 >>> v = load_cornering_vehicle("sharp-limebeer-tourer")
 >>> round(v.bicycle["c"], 4), round(v.bicycle["w"], 3), round(v.total_mass, 1)
 (0.1065, 1.539, 335.9)
@@ -153,8 +153,8 @@ from typing import Any
 import tomli_w
 
 from singletrack.errors import DataFormatError, ParameterError
-from singletrack.tyres.contact import contact_tyre
-from singletrack.vehicles.cornering import (
+from singletrack.tyres.registry import contact_tyre
+from singletrack.vehicles.description import (
     Aerodynamics,
     CorneringVehicle,
     UpperBody,
@@ -364,7 +364,7 @@ class LumpedMotorcycle:
 
     ``bodies`` are every raw body of the file in benchmark axes, before lumping (a 0 kg body
     included); ``checks`` the numbers the docs report (SI units); ``table`` the TOML document
-    that :meth:`toml_text` writes and :func:`~singletrack.vehicles.cornering.read_cornering_toml`
+    that :meth:`toml_text` writes and :func:`~singletrack.vehicles.description.read_cornering_toml`
     reads back.
     """
 
@@ -413,18 +413,11 @@ def static_wheel_loads(vehicle: CorneringVehicle) -> tuple[float, float]:
 
     Examples
     --------
-    >>> from singletrack.vehicles.cornering import load_cornering_vehicle
-    >>> [round(n, 2) for n in static_wheel_loads(load_cornering_vehicle("benchmark"))]
+    >>> from singletrack.vehicles import load_vehicle
+    >>> [round(n, 2) for n in static_wheel_loads(load_vehicle("benchmark"))]
     [309.3, 612.84]
     """
-    d = derived_quantities(vehicle.bicycle)
-    m, mx = float(d["mT"]), float(d["mT"] * d["xT"])
-    if vehicle.upper_body is not None:
-        m += vehicle.upper_body.mass
-        mx += vehicle.upper_body.mass * vehicle.upper_body.x
-    g, w = vehicle.bicycle["g"], vehicle.bicycle["w"]
-    front = m * g * (mx / m) / w
-    return front, m * g - front
+    return vehicle.static_loads().loads()
 
 
 def _totals(bodies: Iterable[Body]) -> tuple[float, float, float]:
@@ -575,7 +568,7 @@ def sharp_limebeer_lumping(path_or_dict: str | os.PathLike[str] | Mapping[str, A
         ]),
         "benchmark": benchmark,
         "tyres": {"rear_crown_radius": rho_r, "front_crown_radius": rho_f,
-                  "rear": "sharp-limebeer", "front": "sharp-limebeer"},
+                  "rear": "sharp-limebeer-2001", "front": "sharp-limebeer-2001"},
         "upper_body": _upper_table(upper, lean_z),
         "aero": aero,
     }
@@ -617,7 +610,7 @@ def lump_sharp_limebeer(path_or_dict: str | os.PathLike[str] | Mapping[str, Any]
         The tourer data file (``../shared/data/motorcycles/sharp-limebeer-2001-tourer.toml``)
         or its parsed content.
     tyre : str or mapping, optional
-        A contact law for both wheels instead of the file's ``"sharp-limebeer"``.
+        A contact law for both wheels instead of the file's ``"sharp-limebeer-2001"``.
 
     Examples
     --------

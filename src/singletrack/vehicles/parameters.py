@@ -114,9 +114,6 @@ PARAMETER_DESCRIPTIONS: dict[str, str] = {
 }
 PARAMETER_DESCRIPTIONS["c"] = "trail: horizontal distance from front contact back to steer axis"
 
-_POSITIVE = ("w", "g", "rR", "rF", "mR", "mB", "mH", "mF")
-
-
 def _first_bad(mask: np.ndarray) -> str:
     """Describe where an array check failed (empty for scalars)."""
     if mask.ndim == 0:
@@ -138,66 +135,101 @@ def _check(ok: Any, source: str, field: str, value: Any, expected: str) -> None:
         )
 
 
-def _check_inertia_2d(
+def _principal_xz(Ixx: np.ndarray, Izz: np.ndarray, Ixz: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The two principal moments in the xz plane (y is principal by lateral symmetry)."""
+    mean = 0.5 * (Ixx + Izz)
+    radius = np.sqrt(0.25 * (Ixx - Izz) ** 2 + Ixz**2)
+    return mean + radius, mean - radius
+
+
+def _measurement_check(
+    big: np.ndarray, others: tuple[np.ndarray, np.ndarray], source: str, field: str, what: str
+) -> str | None:
+    """The triangle inequality ``big <= others[0] + others[1]`` of principal moments, a routine
+    measurement check. Returns the message for the worst point, or None where it holds (to
+    round-off)."""
+    big, a, b = np.broadcast_arrays(*(np.asarray(x, float) for x in (big, *others)))
+    excess = big - (a + b)
+    bad = excess > 1e-9 * (big + a + b)
+    if not np.any(bad):
+        return None
+    index = np.unravel_index(np.argmax(np.where(bad, excess, -np.inf)), excess.shape)
+    where = f" at index {tuple(int(i) for i in index)}" if excess.ndim else ""
+    I, A, B, E = (float(x[index]) for x in (big, a, b, excess))
+    return (
+        f"{source}: field '{field}'{where}: the {what} break the triangle inequality: "
+        f"{I:.6g} > {A:.6g} + {B:.6g} kg m^2 by {E:.3g} kg m^2 ({100 * E / I:.2g} %); no rigid "
+        "body has such an inertia (a routine measurement inconsistency)"
+    )
+
+
+def _check_body(
     values: Mapping[str, Any],
     source: str,
     body: str,
-    ixx: str,
-    iyy: str,
-    izz: str,
-    ixz: str,
-    triangle: bool = True,
-    point: bool = False,
+    mass: str,
+    keys: tuple[str, str, str, str],
+    allow_massless: bool,
+    point: bool,
+    triangle: bool,
+    found: list[str],
 ) -> None:
-    """A symmetric body's inertia must be positive definite and obey the triangle inequality."""
-    Ixx, Iyy, Izz = (np.asarray(values[k], float) for k in (ixx, iyy, izz))
-    Ixz = np.asarray(values[ixz], float) if ixz else np.zeros_like(Ixx)
+    """A frame: a positive mass (zero allowed for a massless front frame) and either a point
+    (every inertia zero, e.g. the two-mass-skate) or a positive-definite inertia; the triangle
+    inequality of its principal moments is a measurement check."""
+    ixx, iyy, izz, ixz = keys
+    m = np.asarray(values[mass], float)
+    Ixx, Iyy, Izz, Ixz = (np.asarray(values[k], float) for k in keys)
+    zero_inertia = (Ixx == 0) & (Iyy == 0) & (Izz == 0) & (Ixz == 0)
+    if allow_massless:
+        _check((m > 0) | ((m == 0) & zero_inertia), source, mass, m,
+               f"a positive mass (kg), or 0 for a massless {body} with zero inertia")  # fmt: skip
+    else:
+        _check(m > 0, source, mass, m, f"a positive value ({PARAMETER_UNITS[mass]})")
+    degenerate = zero_inertia | point
     for name, val in ((ixx, Ixx), (iyy, Iyy), (izz, Izz)):
         if point:
             _check(val >= 0, source, name, val, f"a non-negative {body} inertia (kg m^2)")
         else:
-            _check(val > 0, source, name, val, f"a positive {body} moment of inertia (kg m^2)")
+            _check((val > 0) | zero_inertia, source, name, val,
+                   f"a positive {body} moment of inertia (kg m^2), or all of the {body}'s "
+                   "inertias 0 (a point mass)")  # fmt: skip
     det = Ixx * Izz - Ixz**2
-    if ixz:
-        _check(
-            det >= 0 if point else det > 0,
-            source,
-            ixz,
-            Ixz,
-            f"|{ixz}| < sqrt({ixx}*{izz}) so that the {body} inertia tensor is positive definite",
-        )
+    _check(np.where(degenerate, det >= 0, det > 0), source, ixz, Ixz,
+           f"|{ixz}| < sqrt({ixx}*{izz}) so that the {body} inertia tensor is positive definite")  # fmt: skip
     if not triangle:
         return
-    # principal moments in the xz plane; y is a principal axis by lateral symmetry
-    mean = 0.5 * (Ixx + Izz)
-    radius = np.sqrt(0.25 * (Ixx - Izz) ** 2 + Ixz**2)
-    I1, I3 = mean + radius, mean - radius
-    tol = 1e-9 * (I1 + Iyy)
-    field = iyy
-    _check(
-        Iyy <= I1 + I3 + tol,
-        source,
-        field,
-        Iyy,
-        f"{iyy} <= sum of the other two principal moments of the {body} (triangle inequality)",
-    )
-    _check(
-        Iyy + I3 + tol >= I1,
-        source,
-        ixz if ixz else ixx,
-        Ixx if not ixz else Ixz,
-        f"principal moments of the {body} that obey the triangle inequality",
-    )
+    I1, I3 = _principal_xz(Ixx, Izz, Ixz)
+    what = f"{body}'s principal moments"
+    for msg in (_measurement_check(Iyy, (I1, I3), source, iyy, f"{what} ({iyy} the largest)"),
+                _measurement_check(I1, (Iyy, I3), source, f"{ixx}, {izz}, {ixz}",
+                                   f"{what} (the largest in the xz plane)")):  # fmt: skip
+        if msg:
+            found.append(msg)
 
 
-#: Checks that a parameter set may waive, with a documented reason (see the built-in library).
+#: Checks that a model built in code may waive: ``point_bodies`` (zero masses, radii and inertias
+#: wherever the model idealises a body away) and ``triangle_inequality`` (no measurement warning).
 WAIVABLE_CHECKS = ("triangle_inequality", "point_bodies")
 
 
 def validate_parameters(
-    values: Mapping[str, Any], source: str = "<parameters>", waive: tuple[str, ...] = ()
-) -> None:
-    """Raise :class:`ParameterError` unless ``values`` is a complete, physical parameter set.
+    values: Mapping[str, Any],
+    source: str = "<parameters>",
+    waive: tuple[str, ...] = (),
+    strict: bool = False,
+) -> list[str]:
+    """Check a benchmark parameter set; return its measurement warnings.
+
+    Two kinds of check. Those that make the model meaningless raise :class:`ParameterError`:
+    missing or unknown fields, non-finite values, non-positive masses, radii, wheelbase or
+    gravity, a steer-axis tilt outside (-pi/2, pi/2), an inertia that is not positive definite.
+    Degenerate bodies described consistently are accepted: a point mass (every inertia of the
+    body 0), a massless front frame, a massless wheel of zero inertia and any radius (the
+    two-mass-skate's skates). Those that real measurements routinely break (the triangle
+    inequality of each body's principal moments) are returned as one message per check, naming
+    the source, the field and the size of the violation; with ``strict`` the first of them is
+    raised as a :class:`ParameterError` instead.
 
     Parameters
     ----------
@@ -206,13 +238,18 @@ def validate_parameters(
     source : str
         What to call the set in messages, usually the file path.
     waive : tuple of str
-        Checks to skip, from :data:`WAIVABLE_CHECKS`; only for measured data known to break
-        them (documented in the library and the reproduction notes).
+        Checks a model built in code skips, from :data:`WAIVABLE_CHECKS`.
+    strict : bool
+        Raise on a measurement inconsistency instead of returning it.
 
     Examples
     --------
     >>> from singletrack.vehicles import load_vehicle
     >>> p = load_vehicle("benchmark").as_dict()
+    >>> validate_parameters(p, "my.toml")
+    []
+    >>> validate_parameters({**p, "IByy": 13.0}, "my.toml")  # doctest: +ELLIPSIS
+    ["my.toml: field 'IByy': the rear frame's principal moments (IByy the largest) break ..."]
     >>> p["mB"] = -1.0
     >>> validate_parameters(p, "my.toml")  # doctest: +ELLIPSIS
     Traceback (most recent call last):
@@ -233,6 +270,8 @@ def validate_parameters(
         )
     for key in BENCHMARK_PARAMETER_NAMES:
         val = values[key]
+        if isinstance(val, bool):
+            raise ParameterError(f"{source}: field '{key}' = {val!r} is invalid: expected a number")
         try:
             arr = np.asarray(val, dtype=float)
         except (TypeError, ValueError):
@@ -240,57 +279,51 @@ def validate_parameters(
                 f"{source}: field '{key}' = {val!r} is invalid: expected a number "
                 f"({PARAMETER_UNITS[key]})"
             ) from None
-        if isinstance(val, bool):
-            raise ParameterError(f"{source}: field '{key}' = {val!r} is invalid: expected a number")
         _check(np.isfinite(arr), source, key, arr, f"a finite number ({PARAMETER_UNITS[key]})")
     bad_waivers = [w for w in waive if w not in WAIVABLE_CHECKS]
     if bad_waivers:
         raise ParameterError(
             f"{source}: cannot waive {bad_waivers}: expected some of {WAIVABLE_CHECKS}"
         )
-    # "point_bodies" (the two-mass-skate of Kooijman et al. 2011, and the lumped bicycles of
-    # seed 001's assumptions): massless, zero-radius wheels, a massless front frame and point
-    # masses, so those masses and radii and every inertia may be zero
     point = "point_bodies" in waive
-    for key in _POSITIVE:
+    triangle = "triangle_inequality" not in waive
+    found: list[str] = []
+    for key in ("w", "g"):
         val = np.asarray(values[key], float)
-        if point and key in ("rR", "rF", "mR", "mF", "mH"):
-            _check(val >= 0, source, key, val, f"a non-negative value ({PARAMETER_UNITS[key]})")
-        else:
-            _check(val > 0, source, key, val, f"a positive value ({PARAMETER_UNITS[key]})")
-    if point:
-        for r, iyy in (("rR", "IRyy"), ("rF", "IFyy")):
-            _check(
-                (np.asarray(values[r], float) > 0) | (np.asarray(values[iyy], float) == 0),
-                source,
-                iyy,
-                values[iyy],
-                f"0 when {r} = 0 (a wheel of zero radius cannot spin)",
-            )
+        _check(val > 0, source, key, val, f"a positive value ({PARAMETER_UNITS[key]})")
     lam = np.asarray(values["lam"], float)
     _check(np.abs(lam) < math.pi / 2, source, "lam", lam, "a steer axis tilt in (-pi/2, pi/2) rad")
-    triangle = "triangle_inequality" not in waive
-    # wheels: axisymmetric, IRzz = IRxx; triangle inequality IRyy <= 2 IRxx
-    for wheel, ixx, iyy in (("rear wheel", "IRxx", "IRyy"), ("front wheel", "IFxx", "IFyy")):
+    # wheels: axisymmetric, IRzz = IRxx; a massless wheel of zero inertia may have any radius
+    # >= 0 (a skate); the triangle inequality IRyy <= 2 IRxx is a measurement check
+    for wheel, r, m, ixx, iyy in (("rear wheel", "rR", "mR", "IRxx", "IRyy"),
+                                  ("front wheel", "rF", "mF", "IFxx", "IFyy")):  # fmt: skip
+        R, M = np.asarray(values[r], float), np.asarray(values[m], float)
         Ixx, Iyy = np.asarray(values[ixx], float), np.asarray(values[iyy], float)
         if point:
-            _check(Ixx >= 0, source, ixx, Ixx, f"a non-negative {wheel} inertia (kg m^2)")
-            _check(Iyy >= 0, source, iyy, Iyy, f"a non-negative {wheel} inertia (kg m^2)")
-            continue
-        _check(Ixx > 0, source, ixx, Ixx, f"a positive {wheel} moment of inertia (kg m^2)")
-        _check(Iyy > 0, source, iyy, Iyy, f"a positive {wheel} moment of inertia (kg m^2)")
+            for key, val in ((r, R), (m, M), (ixx, Ixx), (iyy, Iyy)):
+                _check(val >= 0, source, key, val, f"a non-negative value ({PARAMETER_UNITS[key]})")
+            _check((R > 0) | (Iyy == 0), source, iyy, Iyy,
+                   f"0 when {r} = 0 (a wheel of zero radius cannot spin)")  # fmt: skip
+        else:
+            skate = (M == 0) & (Ixx == 0) & (Iyy == 0)
+            _check((R > 0) | (skate & (R == 0)), source, r, R,
+                   f"a positive radius (m), or 0 for a massless {wheel} of zero inertia (a skate)")  # fmt: skip
+            _check((M > 0) | skate, source, m, M,
+                   f"a positive mass (kg), or 0 for a massless {wheel} of zero inertia")  # fmt: skip
+            _check((Ixx > 0) | skate, source, ixx, Ixx, f"a positive {wheel} moment of inertia (kg m^2)")
+            _check((Iyy > 0) | skate, source, iyy, Iyy, f"a positive {wheel} moment of inertia (kg m^2)")
         if triangle:
-            _check(
-                Iyy <= 2 * Ixx * (1 + 1e-9),
-                source,
-                iyy,
-                Iyy,
-                f"{iyy} <= 2*{ixx} (triangle inequality of an axisymmetric {wheel})",
-            )
-    _check_inertia_2d(values, source, "rear frame", "IBxx", "IByy", "IBzz", "IBxz", triangle, point)
-    _check_inertia_2d(
-        values, source, "front frame", "IHxx", "IHyy", "IHzz", "IHxz", triangle, point
-    )
+            msg = _measurement_check(Iyy, (Ixx, Ixx), source, iyy,
+                                     f"principal moments of the axisymmetric {wheel}")  # fmt: skip
+            if msg:
+                found.append(msg)
+    _check_body(values, source, "rear frame", "mB", ("IBxx", "IByy", "IBzz", "IBxz"),
+                False, point, triangle, found)  # fmt: skip
+    _check_body(values, source, "front frame", "mH", ("IHxx", "IHyy", "IHzz", "IHxz"),
+                True, point, triangle, found)  # fmt: skip
+    if strict and found:
+        raise ParameterError(f"{found[0]} (strict: measurement inconsistencies are errors)")
+    return found
 
 
 @dataclasses.dataclass(frozen=True)
@@ -317,11 +350,18 @@ class BenchmarkParameters:
     uncertainties: Mapping[str, float] = dataclasses.field(default_factory=dict)
     notes: str = ""
     waived: tuple[str, ...] = ()
+    strict: bool = dataclasses.field(default=False, compare=False, repr=False)
+    #: The measurement inconsistencies found (see :func:`validate_parameters`), one per check.
+    measurement_warnings: tuple[str, ...] = dataclasses.field(
+        default=(), init=False, compare=False, repr=False
+    )
 
     def __post_init__(self) -> None:
-        validate_parameters(self.values, self.source or self.name, self.waived)
+        found = validate_parameters(self.values, self.source or self.name, self.waived,
+                                    self.strict)  # fmt: skip
         clean = {k: float(self.values[k]) for k in BENCHMARK_PARAMETER_NAMES}
         object.__setattr__(self, "values", clean)
+        object.__setattr__(self, "measurement_warnings", tuple(found))
 
     def __getitem__(self, key: str) -> float:
         return self.values[key]

@@ -55,7 +55,4 @@ def add_rider(
     kwargs = {"values": p, "name": name or f"{bicycle.name}-rider",
               "description": description or f"{bicycle.name} with a rigid rider",
               "source": f"{bicycle.source} + rider"}  # fmt: skip
-    try:  # a waiver of the bare bicycle is kept only if the combination still needs it
-        return BenchmarkParameters(**kwargs)
-    except ParameterError:
-        return BenchmarkParameters(**kwargs, waived=bicycle.waived)
+    return BenchmarkParameters(**kwargs, waived=bicycle.waived)

@@ -14,7 +14,7 @@ from singletrack.steady.low_speed import (
     linear_zero_speed_torque_radius,
 )
 from singletrack.steady.master import f1_zero, master_curves
-from singletrack.vehicles.cornering import load_cornering_vehicle
+from singletrack.vehicles import load_cornering_vehicle
 
 __all__ = ["F1_VEHICLES", "f1_rows", "master_section"]
 

@@ -12,7 +12,7 @@ from singletrack.report.figures.steady import ratios_figure
 from singletrack.steady.ratios import FIG13_RADIUS, FIG13_RIDER_LEAN, handling_ratios
 from singletrack.steady.simple import steady_turn, steady_turn_forward, steady_turn_from_roll
 from singletrack.tyres.named import TYRE_MODEL_NAMES
-from singletrack.vehicles.steady_vehicle import load_steady_vehicle
+from singletrack.vehicles import load_steady_vehicle
 
 __all__ = [
     "SEED_RADII",

@@ -13,7 +13,7 @@ from singletrack.report.document import Figure, Section, Table, Text, figure_svg
 from singletrack.report.figures.trim import acceleration_index_figure, contour_figure
 from singletrack.steady.maps import acceleration_index_curves, trim_map
 from singletrack.steady.trim import COMPONENTS, trim
-from singletrack.vehicles.cornering import load_cornering_vehicle
+from singletrack.vehicles import load_cornering_vehicle
 
 __all__ = [
     "AI_RADII",
@@ -71,7 +71,7 @@ def independent_checks(base: xr.Dataset) -> list[list[str]]:
     from singletrack.linear import benchmark_matrices
     from singletrack.steady.low_speed import karanam_chatterjee_eq13, linear_zero_speed_torque_radius
     from singletrack.vehicles import load_vehicle
-    from singletrack.vehicles.cornering import CorneringVehicle, load_cornering_vehicle
+    from singletrack.vehicles import CorneringVehicle, load_cornering_vehicle
 
     rows = []
     bench = load_vehicle("benchmark")

@@ -1,9 +1,9 @@
-"""A light vehicle description for models that need only geometry and static wheel loads.
+"""Geometry and static wheel loads: the view of a vehicle that the simple steady model takes.
 
 Seed 000's steady-turn model needs the wheelbase, the steer-axis tilt, the trail and the static
-normal loads on the two wheels, nothing else (no inertias). :class:`SteadyVehicle` holds exactly
+normal loads on the two wheels, nothing else (no inertias). :class:`StaticLoads` holds exactly
 that, with any number of named **load cases** (rider and posture) and a default one. Any
-benchmark bicycle converts with :func:`steady_vehicle_from_benchmark`; the static loads follow
+benchmark bicycle converts with :func:`static_loads_from_benchmark`; the static loads follow
 from its total mass ``mT``, mass-centre distance ``xT`` ahead of the rear contact, wheelbase ``w``
 and gravity ``g``: ``F_zf = mT g xT / w`` and ``F_zr = mT g (w - xT) / w``.
 
@@ -43,7 +43,6 @@ the value expected.
 from __future__ import annotations
 
 import dataclasses
-import functools
 import math
 import os
 import sys
@@ -54,7 +53,7 @@ from typing import Any
 import numpy as np
 import tomli_w
 
-from singletrack.errors import DataFormatError, ParameterError, UnknownVehicleError
+from singletrack.errors import DataFormatError, ParameterError
 from singletrack.vehicles.derived import derived_quantities
 from singletrack.vehicles.geometry import (
     fork_offset_from_trail,
@@ -74,10 +73,11 @@ else:  # pragma: no cover
 __all__ = [
     "STEADY_KIND",
     "LoadCase",
+    "StaticLoads",
     "SteadyVehicle",
     "is_steady_file",
-    "load_steady_vehicle",
     "read_steady_toml",
+    "static_loads_from_benchmark",
     "steady_vehicle_from_benchmark",
     "write_steady_toml",
 ]
@@ -146,7 +146,7 @@ def _require(ok: bool, source: str, field: str, value: float, expected: str) -> 
 
 
 @dataclasses.dataclass(frozen=True)
-class SteadyVehicle:
+class StaticLoads:
     """Geometry and static wheel loads of a single-track vehicle (SI units, radians).
 
     Parameters
@@ -172,7 +172,7 @@ class SteadyVehicle:
     Examples
     --------
     >>> import math
-    >>> bike = SteadyVehicle("demo", 1.0, math.radians(18.0), 0.06, 0.33, 0.33,
+    >>> bike = StaticLoads("demo", 1.0, math.radians(18.0), 0.06, 0.33, 0.33,
     ...                      {"rider": LoadCase(300.0, 500.0)})
     >>> bike.loads()
     (300.0, 500.0)
@@ -290,14 +290,14 @@ class SteadyVehicle:
         case = self.load_case(name)
         return case.front, case.rear
 
-    def replace(self, **changes: Any) -> SteadyVehicle:
+    def replace(self, **changes: Any) -> StaticLoads:
         """A new, validated vehicle with some fields changed."""
         return dataclasses.replace(self, **changes)
 
 
-def steady_vehicle_from_benchmark(
+def static_loads_from_benchmark(
     bike: BenchmarkParameters, name: str | None = None
-) -> SteadyVehicle:
+) -> StaticLoads:
     """The geometry and static loads of a benchmark parameter set, as one load case ``static``.
 
     Trail ``c``, tilt ``lam``, wheelbase ``w``, radii ``rF``, ``rR`` and ``g`` are taken as is;
@@ -308,14 +308,14 @@ def steady_vehicle_from_benchmark(
     Examples
     --------
     >>> from singletrack.vehicles import load_vehicle
-    >>> v = steady_vehicle_from_benchmark(load_vehicle("benchmark"))
+    >>> v = static_loads_from_benchmark(load_vehicle("benchmark"))
     >>> [round(x, 6) for x in v.loads()], round(sum(v.loads()), 6)  # 94 kg * 9.81 m/s^2
     ([309.303529, 612.836471], 922.14)
     """
     d = derived_quantities(bike)
     mT, xT, w, g = float(d["mT"]), float(d["xT"]), bike["w"], bike["g"]
     front, rear = mT * g * xT / w, mT * g * (w - xT) / w
-    return SteadyVehicle(
+    return StaticLoads(
         name=name or bike.name,
         wheelbase=w,
         steer_axis_tilt=bike["lam"],
@@ -361,14 +361,15 @@ def _one_of(table: Mapping[str, Any], keys: tuple[str, ...], src: str, what: str
     return given[0]
 
 
-def read_steady_toml(path: str | os.PathLike[str]) -> SteadyVehicle:
+def read_steady_toml(path: str | os.PathLike[str]) -> StaticLoads:
     """Read a steady-kind vehicle TOML file (format in the module docstring).
 
     Examples
     --------
     >>> import tempfile, pathlib
     >>> f = pathlib.Path(tempfile.mkdtemp()) / "mtb.toml"
-    >>> write_steady_toml(load_steady_vehicle("mtb-instrumented"), f)
+    >>> from singletrack.vehicles import load_vehicle
+    >>> write_steady_toml(load_vehicle("mtb-instrumented").static_loads(), f)
     >>> read_steady_toml(f).loads("subject-2")
     (311.0, 556.0)
     """
@@ -455,7 +456,7 @@ def read_steady_toml(path: str | os.PathLike[str]) -> SteadyVehicle:
         )
     g = _number(data.get("g", 9.81), src, "g", "a gravitational acceleration (m/s^2)")
     height = geo.get("mass_centre_height")
-    return SteadyVehicle(
+    return StaticLoads(
         name=str(data.get("name", path.stem)),
         wheelbase=num["wheelbase"],
         steer_axis_tilt=eps,
@@ -472,7 +473,7 @@ def read_steady_toml(path: str | os.PathLike[str]) -> SteadyVehicle:
     )
 
 
-def write_steady_toml(vehicle: SteadyVehicle, path: str | os.PathLike[str]) -> None:
+def write_steady_toml(vehicle: StaticLoads, path: str | os.PathLike[str]) -> None:
     """Write ``vehicle`` as a steady-kind TOML file, atomically."""
     from singletrack.vehicles.io import _atomic_write
 
@@ -502,47 +503,6 @@ def write_steady_toml(vehicle: SteadyVehicle, path: str | os.PathLike[str]) -> N
     _atomic_write(Path(path), tomli_w.dumps(doc))
 
 
-@functools.lru_cache(maxsize=16)
-def _builtin_steady(key: str) -> SteadyVehicle:
-    from singletrack.vehicles import library
-
-    vehicle = read_steady_toml(library.steady_catalogue()[key])
-    return dataclasses.replace(vehicle, name=key, source=f"built-in:{key}")
-
-
-def load_steady_vehicle(name_or_path: str | os.PathLike[str] | Any) -> SteadyVehicle:
-    """A steady vehicle from a steady built-in, a steady file, or any benchmark bicycle.
-
-    Accepts a :class:`SteadyVehicle` (returned unchanged), a
-    :class:`~singletrack.vehicles.BenchmarkParameters` (converted with
-    :func:`steady_vehicle_from_benchmark`), the name of a built-in of either kind, or a path to
-    a steady-kind ``.toml``, a benchmark ``.toml`` or a ``*Benchmark.txt`` file.
-
-    Examples
-    --------
-    >>> load_steady_vehicle("mtb-instrumented").loads()
-    (267.0, 508.0)
-    >>> load_steady_vehicle("benchmark").default_load_case
-    'static'
-    """
-    from singletrack.vehicles import library
-
-    if isinstance(name_or_path, SteadyVehicle):
-        return name_or_path
-    if isinstance(name_or_path, BenchmarkParameters):
-        return steady_vehicle_from_benchmark(name_or_path)
-    key = str(name_or_path)
-    if key in library.steady_catalogue():
-        return _builtin_steady(key)
-    path = Path(key)
-    if not library.is_builtin(key) and path.exists() and is_steady_file(path):
-        return read_steady_toml(path)
-    try:
-        bike = library.load_vehicle(key)
-    except UnknownVehicleError:
-        raise UnknownVehicleError(
-            f"vehicle {key!r}: neither a built-in vehicle "
-            f"({', '.join(library.builtin_vehicles())}) nor an existing steady .toml, "
-            "benchmark .toml or *Benchmark.txt file"
-        ) from None
-    return steady_vehicle_from_benchmark(bike)
+#: Former names (kept for other code; see CHANGELOG.md).
+SteadyVehicle = StaticLoads
+steady_vehicle_from_benchmark = static_loads_from_benchmark

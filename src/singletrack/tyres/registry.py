@@ -1,0 +1,177 @@
+"""The one registry of named tyre laws and data sets, explicit (nothing registers itself).
+
+Every name is unique and says which law and data set it is. Each entry makes the law for a
+wheel (``"front"`` or ``"rear"``): a contact law (:class:`~singletrack.tyres.contact.ContactTyre`,
+what the trim takes) and, for the lateral laws of Cain & Perkins (2012) Table 1, also the
+lateral law (:class:`~singletrack.tyres.base.TyreModel`, what the simple steady model takes).
+
+==========================  ==================================================================
+name                        law and data
+==========================  ==================================================================
+``no-slip``                 the idealised tyre: no lateral slip (Cain & Perkins 2012, after
+                            Cossalter), longitudinal law proportional to the load
+``roland``                  Roland's linear set of Cain & Perkins (2012) Table 1
+``cain2012-sharp``          Sharp's linear set of Cain & Perkins (2012) Table 1
+``mf-mc``                   the motorcycle Magic Formula, Evangelou (2004) sets: the 120/70
+                            ZR17 front and 180/55 ZR17 rear
+``mf-mc-front-120-70``      the 120/70 ZR17 set on either wheel
+``mf-mc-rear-180-55``       the 180/55 ZR17 set on either wheel
+``mf-mc-linearised``        ``mf-mc`` linearised at zero slip and camber and its nominal load
+``sharp-limebeer-2001``     the tyres of the Sharp & Limebeer (2001) touring motorcycle
+==========================  ==================================================================
+
+Former names are accepted and resolve to one of these (:data:`ALIASES`).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable
+from typing import Any
+
+from singletrack.errors import ParameterError
+from singletrack.tyres.base import TyreModel
+from singletrack.tyres import magic_formula as mf
+from singletrack.tyres.contact import ContactTyre, LateralLawContact, LinearContact, NoSlipContact
+from singletrack.tyres.laws import Idealized, Linear
+
+__all__ = ["ALIASES", "TYRES", "TyreEntry", "canonical_name", "contact_tyre", "lateral_tyre",
+           "tyre_names"]  # fmt: skip
+
+
+@dataclasses.dataclass(frozen=True)
+class TyreEntry:
+    """One named law: what it is, its contact law per wheel and (if any) its lateral law."""
+
+    name: str
+    description: str
+    contact: Callable[[str], ContactTyre]
+    lateral: Callable[[], TyreModel] | None = None
+
+
+def _lateral(factory: Callable[[], TyreModel]) -> Callable[[str], ContactTyre]:
+    return lambda wheel: LateralLawContact.wrap(factory())
+
+
+def _entries() -> dict[str, TyreEntry]:
+    entries = [
+        TyreEntry("no-slip", "idealised tyre: no lateral slip (Cain & Perkins 2012)",
+                  lambda wheel: NoSlipContact(), Idealized),
+        TyreEntry("roland", "Roland's linear set, Cain & Perkins (2012) Table 1",
+                  _lateral(Linear.roland), Linear.roland),
+        TyreEntry("cain2012-sharp", "Sharp's linear set, Cain & Perkins (2012) Table 1",
+                  _lateral(Linear.sharp), Linear.sharp),
+        TyreEntry("mf-mc", "motorcycle Magic Formula, Evangelou (2004) front and rear sets",
+                  mf.mf_mc),
+        TyreEntry("mf-mc-front-120-70", "MF-MC 120/70 ZR17 set (Evangelou 2004) on either wheel",
+                  lambda wheel: mf.mf_mc("front")),
+        TyreEntry("mf-mc-rear-180-55", "MF-MC 180/55 ZR17 set (Evangelou 2004) on either wheel",
+                  lambda wheel: mf.mf_mc("rear")),
+        TyreEntry("mf-mc-linearised", "mf-mc linearised at zero slip and its nominal load",
+                  mf.mf_mc_linearised),
+        TyreEntry("sharp-limebeer-2001", "tyres of the Sharp & Limebeer (2001) tourer",
+                  mf.sharp_limebeer),
+    ]  # fmt: skip
+    return {e.name: e for e in entries}
+
+
+#: Former names, each resolving to one entry (see CHANGELOG.md).
+ALIASES: dict[str, str] = {
+    "idealized": "no-slip",
+    "idealised": "no-slip",
+    "ideal": "no-slip",
+    "sharp": "cain2012-sharp",
+    "linear": "mf-mc-linearised",
+    "magic-formula": "mf-mc",
+    "sharp-limebeer": "sharp-limebeer-2001",
+}
+
+
+#: Every named law: canonical name -> :class:`TyreEntry`.
+TYRES: dict[str, TyreEntry] = _entries()
+
+
+def tyre_names() -> tuple[str, ...]:
+    """The canonical names.
+
+    Examples
+    --------
+    >>> tyre_names()[:3]
+    ('no-slip', 'roland', 'cain2012-sharp')
+    """
+    return tuple(TYRES)
+
+
+def canonical_name(name: str, source: str = "tyre") -> str:
+    """The registry name of ``name`` (a canonical name or a former one).
+
+    Examples
+    --------
+    >>> canonical_name("sharp"), canonical_name("sharp-limebeer")
+    ('cain2012-sharp', 'sharp-limebeer-2001')
+    """
+    key = str(name).strip().lower()
+    key = ALIASES.get(key, key)
+    if key not in TYRES:
+        raise ParameterError(
+            f"{source}: tyre {name!r}: expected one of {', '.join(TYRES)} "
+            'or a table {model = "linear", c_alpha = ..., c_gamma = ...}'
+        )
+    return key
+
+
+def lateral_tyre(spec: Any, source: str = "tyre") -> TyreModel:
+    """A lateral law for the simple steady model: a name with one, or a law instance.
+
+    Examples
+    --------
+    >>> lateral_tyre("cain2012-sharp").name
+    'cain2012-sharp'
+    """
+    if isinstance(spec, TyreModel):
+        return spec
+    if not isinstance(spec, str):
+        raise ParameterError(f"{source}: tyre {spec!r}: expected a tyre name or a TyreModel")
+    entry = TYRES[canonical_name(spec, source)]
+    if entry.lateral is None:
+        lateral = ", ".join(n for n, e in TYRES.items() if e.lateral is not None)
+        raise ParameterError(f"{source}: tyre {spec!r} is a full contact law for the trim: "
+                             f"the simple steady model takes one of {lateral}")  # fmt: skip
+    return entry.lateral()
+
+
+def contact_tyre(spec: Any, wheel: str, source: str = "tyre") -> ContactTyre:
+    """A contact law for the trim from a name (:data:`TYRES`), a table
+    ``{model = "linear", ...}`` with :class:`LinearContact`'s fields, or a law instance.
+
+    Examples
+    --------
+    >>> contact_tyre("no-slip", "front").no_slip
+    True
+    >>> contact_tyre({"model": "linear", "c_alpha": 14.3, "c_gamma": 1.0}, "rear").name
+    'linear'
+    """
+    if isinstance(spec, ContactTyre):
+        return spec
+    if isinstance(spec, TyreModel):
+        return LateralLawContact.wrap(spec)
+    if isinstance(spec, str):
+        return TYRES[canonical_name(spec, source)].contact(wheel)
+    if isinstance(spec, dict):
+        fields = dict(spec)
+        model = str(fields.pop("model", "linear"))
+        if model == "no-slip":
+            return NoSlipContact(**fields)
+        if model != "linear":
+            raise ParameterError(f"{source}: tyre model {model!r}: expected 'linear' or "
+                                 "'no-slip' in a table (or a named law)")  # fmt: skip
+        known = {f.name for f in dataclasses.fields(LinearContact)} - {"no_slip"}
+        unknown = sorted(set(fields) - known)
+        if unknown:
+            raise ParameterError(f"{source}: unknown linear tyre field(s) {unknown}: expected "
+                                 f"some of {sorted(known)}")  # fmt: skip
+        try:
+            return LinearContact(**fields)
+        except TypeError as exc:
+            raise ParameterError(f"{source}: linear tyre: {exc}") from None
+    raise ParameterError(f"{source}: tyre {spec!r}: expected a name or a table")
