@@ -40,11 +40,29 @@ _register_commands()
 def main(argv: list[str] | None = None) -> int:
     """Console-script entry point: one clear line and exit status 2 on any known error (bad
     input files and values, and usage errors such as a missing option or a non-number)."""
+    import warnings
+
     from typer.exceptions import TyperException
     from typer.main import get_command
 
+    from singletrack.errors import MeasurementWarning
+
+    args = list(sys.argv[1:] if argv is None else argv)
+    if "--strict" in args:  # a global option: allowed after the verb too
+        args = ["--strict", *(a for a in args if a != "--strict")]
+
+    def show(message: object, category: type, *_: object, **__: object) -> None:
+        if issubclass(category, MeasurementWarning):
+            sys.stderr.write(f"singletrack: warning: {message}\n")
+        else:
+            sys.stderr.write(f"singletrack: warning: {category.__name__}: {message}\n")
+
     try:
-        result = get_command(app).main(args=argv, prog_name="singletrack", standalone_mode=False)
+        with warnings.catch_warnings():
+            warnings.simplefilter("default", MeasurementWarning)
+            warnings.showwarning = show  # type: ignore[assignment]
+            result = get_command(app).main(args=args, prog_name="singletrack",
+                                           standalone_mode=False)  # fmt: skip
     except SingletrackError as exc:
         sys.stderr.write(f"singletrack: error: {exc}\n")
         return 2

@@ -25,6 +25,23 @@ app = typer.Typer(
     pretty_exceptions_enable=False,
 )
 console = Console()
+
+
+@app.callback()
+def _options(
+    strict: Annotated[
+        bool,
+        typer.Option(
+            "--strict",
+            help="treat measurement inconsistencies of vehicle data (the triangle inequality of "
+            "principal moments) as errors (exit 2) instead of warnings; may follow the verb",
+        ),
+    ] = False,
+) -> None:
+    """Handling of single-track vehicles: stability, balance, steady turning, steering torque."""
+    from singletrack.vehicles.library import STRICT
+
+    STRICT.set(strict)
 VehicleArg = Annotated[
     str, typer.Argument(help="built-in name (see `vehicles`) or a .toml / *Benchmark.txt file")
 ]

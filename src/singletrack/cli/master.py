@@ -44,7 +44,7 @@ def register(app: typer.Typer) -> None:
             _write(ds, out)
         if plot is not None:
             save_figure(master_figure(ds, f"{v.name}: master curves"), plot)
-        failed = int((ds.status != "converged").sum())
+        failed = int((ds.status != "ok").sum())
         if as_json:
             def clean(x: np.ndarray) -> list:
                 return np.where(np.isfinite(x), x, None).tolist()

@@ -22,36 +22,26 @@ _Vehicle = Annotated[
     ),
 ]
 _Json = Annotated[bool, typer.Option("--json", help="print the numbers as JSON")]
-_Tyre = Annotated[str, typer.Option("--tyre", help="idealized, roland or sharp (seed 000 Table 1)")]
+_Tyre = Annotated[
+    str,
+    typer.Option("--tyre", help="no-slip, roland or cain2012-sharp (Cain & Perkins 2012 Table 1)"),
+]
 _LoadCase = Annotated[
     str | None, typer.Option("--load-case", help="the vehicle's load case (default: its default)")
 ]
 
 
 def _angle_rows(result: object) -> list[tuple[str, float, str]]:
-    from singletrack.steady.simple import QUANTITY_UNITS
+    """(key, value, unit) of every number of the result's ``to_dict()`` (unit-named keys)."""
+    from singletrack.results import UNIT_SUFFIXES
 
+    units = {suffix: unit.replace("rad", "deg") for unit, suffix in UNIT_SUFFIXES.items() if suffix}
     rows = []
-    for key, unit in QUANTITY_UNITS.items():
-        value = float(np.asarray(getattr(result, key)))
-        if unit == "rad":
-            rows.append((f"{key}_deg", math.degrees(value), "deg"))
-        else:
+    for key, value in result.to_dict().items():  # type: ignore[attr-defined]
+        if isinstance(value, float):
+            unit = next((u for s, u in sorted(units.items(), key=lambda x: -len(x[0]))
+                         if key.endswith("_" + s)), "")  # fmt: skip
             rows.append((key, value, unit))
-    rows.append(
-        (
-            "torque_per_lateral_acceleration",
-            float(result.torque_per_lateral_acceleration),  # type: ignore[attr-defined]
-            "N m s^2/m",
-        )
-    )
-    rows.append(
-        (
-            "steer_per_lateral_acceleration_deg",
-            math.degrees(float(result.steer_per_lateral_acceleration)),  # type: ignore[attr-defined]
-            "deg s^2/m",
-        )
-    )
     return rows
 
 
@@ -59,12 +49,13 @@ def steady_command(
     vehicle: _Vehicle,
     speed: Annotated[float, typer.Option("--speed", help="speed u, m/s (> 0)")],
     radius: Annotated[
-        float, typer.Option("--radius", help="turn radius R, m (negative: the other side)")
+        float, typer.Option("--radius", help="turn radius R, m (positive: a left turn, ISO)")
     ],
     roll: Annotated[
         float | None,
         typer.Option(
-            "--roll", "--roll-deg", help="measured bicycle roll phi, deg (comparison mode)"
+            "--roll", "--roll-deg",
+            help="measured bicycle roll, deg, ISO (negative leans left) (comparison mode)"
         ),
     ] = None,
     rider_lean: Annotated[
@@ -72,31 +63,27 @@ def steady_command(
         typer.Option(
             "--rider-lean",
             "--rider-lean-deg",
-            help="rider-lean roll phi_y, deg, signed like the radius: + leans out of a turn "
-            "with R > 0, in with R < 0 (prediction mode; default 0)",
+            help="rider lean relative to the bicycle, deg, ISO (positive leans right: out of a "
+            "left turn) (prediction mode; default 0)",
         ),
     ] = None,
-    tyre: _Tyre = "idealized",
+    tyre: _Tyre = "no-slip",
     load_case: _LoadCase = None,
     as_json: _Json = False,
 ) -> None:
     """Seed 000's steady turn at one operating point: steer angle, slips, steering torque.
 
     With --roll: comparison mode (measured u, R, roll; rider lean follows). Otherwise prediction
-    mode from u, R and --rider-lean (0 if not given). Turn-relative signs: positive toward the
-    centre of the turn; a negative steering torque is a counter-steering torque.
+    mode from u, R and --rider-lean (0 if not given). ISO 8855 signs as every verb (a left turn
+    has R > 0, roll < 0, steer > 0); roll_into_turn_deg is the turn-relative roll. A steering
+    torque of the opposite sign to the lateral acceleration is a counter-steering torque.
     """
     from rich.console import Console
     from rich.table import Table
 
     from singletrack.cli import emit_json
     from singletrack.errors import ParameterError
-    from singletrack.steady.simple import (
-        STATUS_OK,
-        STATUS_STEER,
-        steady_turn,
-        steady_turn_from_roll,
-    )
+    from singletrack.steady.simple import steady_turn, steady_turn_from_roll
 
     if roll is not None and rider_lean is not None:
         raise ParameterError(
@@ -118,7 +105,7 @@ def steady_command(
         lean = math.radians(rider_lean or 0.0)
         result = steady_turn(vehicle, speed, radius, lean, tyres=tyre, load_case=load_case)
     # a point without numbers (the model cannot satisfy it) exits 1 after reporting why
-    failed = str(result.status) not in (STATUS_OK, STATUS_STEER)
+    failed = str(result.status) != "ok"
     if as_json:
         emit_json(result.to_dict())
         if failed:
@@ -136,7 +123,7 @@ def steady_command(
         table.add_row(key, f"{value:.6g}", unit)
     console.print(table)
     status = str(result.status)
-    if status != "ok":
+    if status != "ok" or str(result.reason):
         Console(stderr=True, soft_wrap=True).print(f"status: {status}: {result.reason}")
     else:
         console.print("status: ok")
@@ -157,8 +144,8 @@ def ratios_command(
         "2:8:61"
     ),
     tyre: Annotated[
-        str, typer.Option("--tyre", help="comma list of idealized, roland, sharp")
-    ] = "idealized",
+        str, typer.Option("--tyre", help="comma list of no-slip, roland, cain2012-sharp")
+    ] = "no-slip",
     load_case: _LoadCase = None,
     plot: Annotated[
         Path | None, typer.Option("--plot", help="write the figure (SVG/PNG/PDF)")

@@ -16,7 +16,7 @@ __all__ = ["register"]
 
 def register(app: typer.Typer) -> None:
     from singletrack.cli import emit_json, parse_range, save_figure
-    from singletrack.vehicles import load_cornering_vehicle
+    from singletrack.vehicles import load_cornering_vehicle  # load_vehicle with a tyre name
 
     console = Console()
 
@@ -36,7 +36,8 @@ def register(app: typer.Typer) -> None:
         tyre: Annotated[
             str | None,
             typer.Option(
-                help="no-slip, linear names, mf-mc, sharp-limebeer (default: the vehicle's)"
+                help="a tyre name of singletrack.tyres (no-slip, roland, cain2012-sharp, mf-mc, "
+                "mf-mc-linearised, sharp-limebeer-2001, ...; default: the vehicle's)"
             ),
         ] = None,
         reference: Annotated[
@@ -60,17 +61,14 @@ def register(app: typer.Typer) -> None:
             reference=reference,
         )  # type: ignore[arg-type]
         values = {k: float(np.asarray(x)) for k, x in result.scalars().items()}
-        payload = {"vehicle": v.name, "status": str(result.status), "reason": str(result.reason),
-                   "reference": reference, **values,
-                   "components": {k: values[f"component_{k}"] for k in COMPONENTS}}  # fmt: skip
-        # no equilibrium: reported, then exit 1 (beyond friction keeps its numbers: exit 0)
-        failed = str(result.status) == "no equilibrium"
+        # no numbers (no equilibrium): reported, then exit 1 (beyond friction keeps them: exit 0)
+        failed = not bool(result.converged)
         if as_json:
-            emit_json(payload)
+            emit_json(result.to_dict())
             if failed:
                 raise typer.Exit(1)
             return
-        if str(result.status) != "converged":
+        if str(result.status) != "ok":
             console.print(f"[bold red]{result.status}[/bold red]: {result.reason}")
         table = Table("quantity", "value", title=f"trim of {v.name} ({result.status})")
         for key, unit, f in (("roll", "deg", math.degrees), ("steer", "deg", math.degrees),

@@ -178,7 +178,10 @@ def critical_speeds(
     [(4.292383, 6.024262)]
     """
     name = ""
-    if isinstance(vehicle, BenchmarkParameters):
+    if not isinstance(vehicle, BenchmarkMatrices):
+        from singletrack.vehicles.library import as_benchmark
+
+        vehicle = as_benchmark(vehicle, "the linear model")
         name = vehicle.name
         mats = benchmark_matrices(vehicle, **overrides)
     else:

@@ -294,5 +294,8 @@ def eigen_sweep(
     >>> s.weave.round(8), s.capsize.real.round(8)
     (array([-0.77534188+4.46486771j]), array([-0.32286643]))
     """
+    from singletrack.vehicles.library import as_benchmark
+
+    vehicle = as_benchmark(vehicle, "the linear model")
     mats = benchmark_matrices(vehicle, **overrides)
     return eigen_from_matrices(mats, speeds, vectors=vectors, vehicle=vehicle.name)

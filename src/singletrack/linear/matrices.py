@@ -64,6 +64,10 @@ def benchmark_matrices(vehicle: BenchmarkParameters, **overrides: Any) -> Benchm
     >>> benchmark_matrices(load_vehicle("benchmark"), w=[1.0, 1.1]).shape
     (2,)
     """
+    if not isinstance(vehicle, BenchmarkParameters):
+        from singletrack.vehicles.library import as_benchmark
+
+        vehicle = as_benchmark(vehicle, "the linear model")
     p = vehicle.with_overrides(**overrides)
     d = derived_quantities(p)
     lam, w, g = p["lam"], p["w"], p["g"]

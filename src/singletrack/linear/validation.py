@@ -122,6 +122,9 @@ def validation_model(
     >>> round(float(m.I_c1), 5), round(float(m.mh), 5), round(float(m.K_2), 5)
     (80.81722, 80.95, 76.59735)
     """
+    from singletrack.vehicles.library import as_benchmark
+
+    vehicle = as_benchmark(vehicle, "the validation model")
     if steering not in ("front", "rear"):
         raise ParameterError(f"steering = {steering!r}: expected 'front' or 'rear'")
     m = benchmark_matrices(vehicle)

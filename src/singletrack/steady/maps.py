@@ -30,7 +30,7 @@ __all__ = [
 ]
 
 #: Integer codes of the per-point status (NetCDF stores them as integers with flag meanings).
-STATUS_CODES = {"converged": 0, "no equilibrium": 1, "beyond friction": 2}
+STATUS_CODES = {"ok": 0, "infeasible": 1, "not-converged": 2, "failed": 3}
 
 _UNITS = {
     "roll": "rad", "steer": "rad", "pitch": "rad", "sideslip": "rad", "yaw_rate": "rad/s",

@@ -48,7 +48,7 @@ def f1_zero(vehicle: CorneringVehicle, **options: Any) -> float:
     -7.573
     """
     r = trim(vehicle, F1_SPEED, radius=F1_RADIUS, **options)
-    if str(r.status) != "converged":
+    if str(r.status) != "ok":
         raise ParameterError(f"{vehicle.name}: f1(0): the trim at {F1_SPEED} m/s on "
                              f"{F1_RADIUS:g} m did not converge ({r.reason})")  # fmt: skip
     return float(r.steer_torque) * F1_RADIUS
@@ -102,7 +102,7 @@ def master_curves(vehicle: CorneringVehicle, radii: Any, lateral_accelerations: 
     RR, AA = np.meshgrid(R, a, indexing="ij")
     V = np.sqrt(AA * RR)
     r = trim(vehicle, V, radius=RR, **options)
-    ok = r.status == "converged"
+    ok = r.status == "ok"
     T = np.where(ok, r.steer_torque, np.nan)
     delta = np.where(ok, r.steer, np.nan)
     T_shift = T - f1_value / RR

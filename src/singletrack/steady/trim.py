@@ -58,6 +58,36 @@ from singletrack.vehicles.derived import derived_quantities
 __all__ = ["COMPONENTS", "TrimResult", "trim"]
 
 COMPONENTS = ("S", "F", "N", "T_y", "T_z", "W", "C", "T_omega")
+
+_ANGLE_KEYS = ("roll", "steer", "pitch", "sideslip", "rider_lean", "ground_steer",
+               "roll_into_turn", "alpha", "gamma")  # fmt: skip
+_UNITS = {"speed": "m/s", "longitudinal_acceleration": "m/s^2", "yaw_rate": "rad/s",
+          "radius": "m", "lateral_acceleration": "m/s^2", "steer_torque": "N m",
+          "acceleration_index": "N m s^2/m", "normal_trail": "m", "drag": "N"}  # fmt: skip
+
+
+#: Boundary names of the per-tyre quantities (the same as the simple steady model's).
+_TYRE_NAMES = {"alpha": "slip", "gamma": "camber", "N": "normal_load", "Fy": "lateral_force",
+               "Fx": "longitudinal_force", "Mz": "aligning_moment", "My": "rolling_moment",
+               "kappa": "slip_ratio", "v_long": "longitudinal_speed"}  # fmt: skip
+
+
+def _unit_of(key: str) -> str:
+    """The SI unit of a :meth:`TrimResult.scalars` key."""
+    base = key.split("_", 1)[1] if key.startswith(("rear_", "front_")) else key
+    if base in _ANGLE_KEYS:
+        return "rad"
+    if base.startswith(("radius", "contact_")) or base in ("normal_trail",):
+        return "m"
+    if base.startswith("speed"):
+        return "m/s"
+    if key.startswith("component_") or base in ("Mz", "My", "T", "torque"):
+        return "N m"
+    if base in ("N", "Fx", "Fy", "Fz", "drag"):
+        return "N"
+    if base == "v_long":
+        return "m/s"
+    return _UNITS.get(base, "1")
 Reference = Literal["rear-contact", "mass-centre"]
 
 
@@ -582,7 +612,9 @@ class TrimResult:
     """A steady-cornering trim over operating points (arrays of one shape).
 
     Angles in rad, forces in N, moments in N m, lengths in m; ISO signs (module docstring).
-    ``status`` is "converged", "no equilibrium" or "beyond friction"; ``reason`` says why.
+    ``status`` is one of :data:`singletrack.results.STATUSES`: "ok"; "infeasible" (a wheel
+    lifts, only a solution beyond the tyre law's range, or beyond friction: the last keeps its
+    numbers); "not-converged"; "failed" (invalid input); ``reason`` says why.
     ``components`` maps each of :data:`COMPONENTS` to its moment about the steer axis;
     ``steer_torque = -sum(components)`` is the rider's torque.
     """
@@ -616,11 +648,60 @@ class TrimResult:
 
     @property
     def converged(self) -> np.ndarray:
-        return self.status == "converged"
+        """True where the equilibrium was found (status "ok", or "infeasible" beyond friction
+        with its numbers kept)."""
+        return np.isfinite(self.steer_torque)
+
+    @property
+    def ok(self) -> np.ndarray:
+        return self.status == "ok"
+
+    @property
+    def roll_into_turn(self) -> np.ndarray:
+        """Roll toward the centre of the turn, rad (turn-relative: ``-roll sign(a_y)``)."""
+        return -self.roll * np.sign(self.lateral_acceleration)
+
+    @property
+    def radius(self) -> np.ndarray:
+        """Path radius of the reference point, m (positive: a left turn)."""
+        return self.radius_rear_contact if self.reference == "rear-contact" \
+            else self.radius_mass_centre  # fmt: skip
+
+    def to_dict(self) -> dict[str, Any]:
+        """What ``--json`` prints: unit-named keys (angles in degrees, ISO signs), a scalar for
+        one point and nested lists otherwise, the decomposition under ``components_Nm``."""
+        from singletrack.results import jsonable, unit_key
+
+        out: dict[str, Any] = {"model": "trim", "vehicle": self.vehicle,
+                               "reference": self.reference, "status": jsonable(self.status),
+                               "reason": jsonable(self.reason)}  # fmt: skip
+        for key, value in self.scalars().items():
+            if key.startswith("component_"):
+                continue
+            unit = _unit_of(key)
+            wheel, _, base = key.partition("_")
+            if wheel in ("rear", "front") and base in _TYRE_NAMES:
+                key = f"{wheel}_{_TYRE_NAMES[base]}"
+            out[unit_key(key, unit)] = jsonable(value, unit)
+        out["components_Nm"] = {k: jsonable(v) for k, v in self.components.items()}
+        return out
+
+    def to_xarray(self) -> Any:
+        """The points as an :class:`xarray.Dataset` (SI units in attributes, ISO signs)."""
+        import xarray as xr
+
+        dims = tuple(f"point_{i}" for i in range(np.ndim(self.status)))
+        data = {k: (dims, np.asarray(v, float), {"units": _unit_of(k)})
+                for k, v in self.scalars().items()}  # fmt: skip
+        data["status"] = (dims, np.asarray(self.status, dtype=str))
+        data["reason"] = (dims, np.asarray(self.reason, dtype=str))
+        return xr.Dataset(data, attrs={"model": "trim", "vehicle": self.vehicle,
+                                       "reference": self.reference,
+                                       "signs": "ISO 8855 (x forward, y left, z up)"})  # fmt: skip
 
     @property
     def acceleration_index(self) -> np.ndarray:
-        """Seed 003's acceleration index T / a_y (N m s^2 / m)."""
+        """Acceleration index T / a_y (N m s^2 / m), Cossalter et al. (2010)."""
         with np.errstate(divide="ignore", invalid="ignore"):
             return self.steer_torque / self.lateral_acceleration
 
@@ -636,6 +717,7 @@ class TrimResult:
             "speed_mass_centre": self.speed_mass_centre,
             "lateral_acceleration": self.lateral_acceleration,
             "steer_torque": self.steer_torque, "acceleration_index": self.acceleration_index,
+            "roll_into_turn": self.roll_into_turn, "radius": self.radius,
             "normal_trail": self.normal_trail, "ground_steer": self.ground_steer,
             "drag": self.drag,
         }  # fmt: skip
@@ -666,7 +748,7 @@ def _lean_from_offset(vehicle: CorneringVehicle, offset: Any) -> np.ndarray:
 
 
 def trim(
-    vehicle: CorneringVehicle,
+    vehicle: Any,
     speed: Any,
     radius: Any = None,
     lateral_acceleration: Any = None,
@@ -683,7 +765,8 @@ def trim(
 
     Parameters
     ----------
-    vehicle : CorneringVehicle
+    vehicle : Vehicle, str or path
+        Anything :func:`~singletrack.vehicles.load_vehicle` accepts, with bodies.
     speed : array_like
         Speed V of the reference point, m/s (> 0).
     radius, lateral_acceleration, roll : array_like
@@ -707,11 +790,18 @@ def trim(
 
     Examples
     --------
-    >>> from singletrack.vehicles import load_cornering_vehicle
-    >>> r = trim(load_cornering_vehicle("benchmark"), 5.0, radius=20.0)
+    >>> r = trim("benchmark", 5.0, radius=20.0)
     >>> str(r.status), round(float(r.steer_torque), 4)
-    ('converged', -0.1058)
+    ('ok', -0.1058)
     """
+    from singletrack.vehicles.library import load_vehicle
+
+    vehicle = load_vehicle(vehicle).require_bodies("the trim")
+    for radius_key in ("rR", "rF"):
+        if not vehicle.bicycle[radius_key] > 0:
+            raise ParameterError(f"{vehicle.name}: {radius_key} = {vehicle.bicycle[radius_key]!r}: "
+                                 "the trim needs wheels of positive radius (a point-mass model "
+                                 "such as the two-mass-skate has none)")  # fmt: skip
     if rider_offset is not None:
         rider_lean = _lean_from_offset(vehicle, rider_offset)
     given = [x is not None for x in (radius, lateral_acceleration, roll)]
@@ -818,6 +908,13 @@ def _result(model: _Model, out: dict[str, Any], inp: _Inputs, norm: np.ndarray, 
     hR, hF = cfg["heading"]["rear"], cfg["heading"]["front"]
     ground_steer = np.arctan2(_cross(hR, hF)[..., 2], _dot(hR, hF))
     nanify = status == "no equilibrium"
+    # the one status vocabulary (singletrack.results.STATUSES)
+    public = np.full(V.shape, "ok", dtype=object)
+    public[status == "beyond friction"] = "infeasible"
+    public[nanify] = "infeasible"
+    public[nanify & failed] = "not-converged"
+    public[bad] = "failed"
+    status = public
 
     def clean(a: np.ndarray) -> np.ndarray:
         a = np.array(a, dtype=float, copy=True)

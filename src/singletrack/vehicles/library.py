@@ -15,6 +15,7 @@ principal moments) load with one :class:`~singletrack.errors.MeasurementWarning`
 
 from __future__ import annotations
 
+import contextvars
 import dataclasses
 import functools
 import os
@@ -32,6 +33,7 @@ from singletrack.vehicles.static_loads import StaticLoads, read_steady_toml
 
 __all__ = [
     "RIDER_COMBINATIONS",
+    "STRICT",
     "as_benchmark",
     "builtin_vehicles",
     "is_builtin",
@@ -46,6 +48,9 @@ RIDER_COMBINATIONS: dict[str, tuple[str, str]] = {
     "balanceassistv1-jason": ("balanceassistv1", "JasonBalanceassistv1Benchmark.txt"),
     "rigid-jason": ("rigid", "JasonRigidBenchmark.txt"),
 }
+
+#: The default of ``strict`` for :func:`load_vehicle` (the command line's ``--strict`` sets it).
+STRICT: contextvars.ContextVar[bool] = contextvars.ContextVar("singletrack_strict", default=False)
 
 #: The kinds of built-in, as :func:`builtin_vehicles` filters them.
 KINDS = ("benchmark", "steady", "cornering")
@@ -157,13 +162,13 @@ def _read_file(path: Path) -> Vehicle:
     )
 
 
-def _report(vehicle: Vehicle, strict: bool) -> Vehicle:
+def _report(vehicle: Vehicle, strict: bool, warn: bool = True) -> Vehicle:
     """Raise (strict) or warn once per measurement inconsistency of the data."""
     found = vehicle.measurement_warnings
     if found and strict:
         raise ParameterError(f"{found[0]} (--strict / strict=True: measurement inconsistencies "
                              "are errors)")  # fmt: skip
-    for message in found:
+    for message in found if warn else ():
         warnings.warn(message, MeasurementWarning, stacklevel=3)
     return vehicle
 
@@ -171,7 +176,7 @@ def _report(vehicle: Vehicle, strict: bool) -> Vehicle:
 def load_vehicle(
     name_or_path: str | os.PathLike[str] | Vehicle | BenchmarkParameters | StaticLoads,
     *,
-    strict: bool = False,
+    strict: bool | None = None,
 ) -> Vehicle:
     """A vehicle: a built-in by name, a vehicle file by path, or a vehicle object.
 
@@ -180,9 +185,10 @@ def load_vehicle(
     name_or_path : str, path, Vehicle, BenchmarkParameters or StaticLoads
         A name from :func:`builtin_vehicles`, a ``.toml`` (any kind) or ``*Benchmark.txt``
         file, or an object (returned as a :class:`Vehicle`).
-    strict : bool
+    strict : bool or None
         Raise :class:`~singletrack.errors.ParameterError` on a measurement inconsistency
-        (the triangle inequality of principal moments) instead of warning.
+        (the triangle inequality of principal moments) instead of warning; None: the value of
+        :data:`STRICT` (False unless the command line's ``--strict`` is given).
 
     Examples
     --------
@@ -195,10 +201,12 @@ def load_vehicle(
     ...
     singletrack.errors.ParameterError: built-in:yellowrev: field 'IHxx, IHzz, IHxz': the front frame's ... 0.149946 > 0.119512 + 0.0269302 kg m^2 by 0.0035 kg m^2 ...
     """
+    strict = STRICT.get() if strict is None else strict
+    # objects: their data were reported when they were read
     if isinstance(name_or_path, Vehicle):
-        return _report(name_or_path, strict)
+        return _report(name_or_path, strict, warn=False)
     if isinstance(name_or_path, BenchmarkParameters):
-        return _report(Vehicle.from_benchmark(name_or_path), strict)
+        return _report(Vehicle.from_benchmark(name_or_path), strict, warn=False)
     if isinstance(name_or_path, StaticLoads):
         return Vehicle.from_static_loads(name_or_path)
     key = str(name_or_path)
