@@ -15,7 +15,7 @@ import pytest
 
 from singletrack.linear import benchmark_matrices, eigen_sweep, state_space
 from singletrack.vehicles import load_vehicle, read_benchmark_txt
-from singletrack.vehicles.library import KNOWN_INCONSISTENCIES, RIDER_COMBINATIONS
+from singletrack.vehicles.library import RIDER_COMBINATIONS
 
 SPEEDS = np.linspace(0.0, 10.0, 51)
 BP_DIR = Path(os.environ["SINGLETRACK_SHARED_DATA"]) / "bicycleparameters"
@@ -58,8 +58,8 @@ def test_eigenvalues_agree_with_bicycleparameters(
     the built-in copy of the library (BenchmarkBenchmark.txt is built in as ``benchmark``)."""
     path = bp_dir / filename
     ref, _ = bp_model(bp_nominal(path)).calc_eigen(v=SPEEDS)
-    waive = tuple(KNOWN_INCONSISTENCIES.get(_key(filename), {}))
-    ours = eigen_sweep(read_benchmark_txt(path, waive=waive), SPEEDS, vectors=False).eigenvalues
+    # measured sets that break the triangle inequality compute with a warning, no waiver
+    ours = eigen_sweep(read_benchmark_txt(path), SPEEDS, vectors=False).eigenvalues
     assert_same_eigenvalues(ref, ours, 1e-9, filename)
     builtin = eigen_sweep(load_vehicle(_key(filename)), SPEEDS, vectors=False).eigenvalues
     assert_same_eigenvalues(ref, builtin, 1e-9, f"built-in {_key(filename)}")

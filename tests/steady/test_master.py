@@ -31,7 +31,7 @@ def test_curves_collapse(tourer):
     # or more of the torque spread, 98 % below 2 m/s^2, and 88 % of the steer spread) up to
     # 8 m/s^2; what remains grows with slip, as the seed says
     _, ds = tourer
-    assert (ds.status == "converged").all()
+    assert (ds.status == "ok").all()
     assert (ds.torque_shifted_spread < 0.15 * ds.torque_spread).all()
     assert (ds.torque_shifted_spread.isel(lateral_acceleration=slice(0, 4))
             < 0.02 * ds.torque_spread.isel(lateral_acceleration=slice(0, 4))).all()  # fmt: skip

@@ -49,12 +49,12 @@ def test_ratios_grid_equals_point_solutions():
 
 def test_csv_round_trip(tmp_path):
     """Every CSV value equals the dataset's (degrees only in the _deg columns)."""
-    ds = handling_ratios("mtb-instrumented", SPEEDS, tyres=["idealized", "sharp"])
+    ds = handling_ratios("mtb-instrumented", SPEEDS, tyres=["no-slip", "cain2012-sharp"])
     path = write_ratios_csv(ds, tmp_path / "r.csv")
     back = pd.read_csv(path)
     assert len(back) == 2 * 1 * 3 * 7
-    row = back[(back.tyre == "sharp") & np.isclose(back.rider_lean_deg, -3) & (back.speed_m_s == 5)]
-    sel = ds.sel(tyre="sharp", speed=5.0).isel(radius=0, rider_lean=0)
+    row = back[(back.tyre == "cain2012-sharp") & np.isclose(back.rider_lean_deg, -3) & (back.speed_m_s == 5)]
+    sel = ds.sel(tyre="cain2012-sharp", speed=5.0).isel(radius=0, rider_lean=0)
     assert float(row.torque_per_lateral_acceleration_Nm_s2_per_m.iloc[0]) == pytest.approx(
         float(sel.torque_per_lateral_acceleration), rel=1e-15
     )
@@ -105,10 +105,11 @@ def test_cli_steady_json_equals_api(run_cli):
     assert got["status"] == "ok" and got["mode"] == "prediction"
     got = _json(
         run_cli,
-        ["steady", "mtb-instrumented", "--speed", "4", "--radius", "12", "--roll", "9", "--json"],
+        ["steady", "mtb-instrumented", "--speed", "4", "--radius", "12", "--roll", "-9", "--json"],
     )
-    api = steady_turn_from_roll("mtb-instrumented", 4.0, 12.0, math.radians(9.0))
-    assert got["steer"] == float(api.steer) and got["rider_lean"] == float(api.rider_lean)
+    api = steady_turn_from_roll("mtb-instrumented", 4.0, 12.0, math.radians(-9.0))
+    assert got["steer_deg"] == math.degrees(float(api.steer))
+    assert got["rider_lean_deg"] == math.degrees(float(api.rider_lean))
     assert got["mode"] == "comparison"
 
 
@@ -241,9 +242,9 @@ def test_report_section_matches_api_and_cli(run_cli):
                 "--json",
             ],
         )
+        assert cli == api.to_dict()
         for (key, _, factor, _), cell in zip(WORKED_COLUMNS, row[1:], strict=False):
             value = float(getattr(api, key))
-            assert cli[key] == value, (tyre, key)
             assert float(cell) == pytest.approx(value * factor, rel=1e-9, abs=1e-12), (tyre, key)
         assert row[-1] == "ok"
 
@@ -268,7 +269,7 @@ def test_cli_steady_point_the_model_cannot_satisfy_exits_1(run_cli):
     code, out, err = run_cli(["steady", "mtb-instrumented", "--speed", "5", "--radius", "12",
                               "--rider-lean", "89", "--json"])  # fmt: skip
     assert code == 1
-    assert json.loads(out)["status"] == "non-physical input"
+    assert json.loads(out)["status"] == "infeasible"
     code, out, err = run_cli(["steady", "mtb-instrumented", "--speed", "5", "--radius", "12",
                               "--rider-lean", "89"])  # fmt: skip
-    assert code == 1 and "non-physical input" in err
+    assert code == 1 and "infeasible" in err and "roll" in err

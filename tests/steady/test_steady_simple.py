@@ -14,6 +14,7 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
+from singletrack.results import STATUSES as RESULT_STATUSES
 from singletrack.errors import ParameterError
 from singletrack.steady import (
     STATUSES,
@@ -47,7 +48,8 @@ def test_worked_point_by_hand():
     torque = TC * (FZF * a_n / G * math.cos(gamma_f) - FZF * math.sin(gamma_f))
     r = steady_turn(MTB, 4.0, 12.0, 0.0)
     assert str(r.status) == "ok"
-    assert float(r.roll) == pytest.approx(phi, abs=1e-15)
+    assert float(r.roll) == pytest.approx(-phi, abs=1e-15)  # ISO: a left turn leans left
+    assert float(r.roll_into_turn) == pytest.approx(phi, abs=1e-15)
     assert float(r.steer) == pytest.approx(delta, abs=1e-15)
     assert float(r.front_camber) == pytest.approx(gamma_f, abs=1e-15)
     assert float(r.steer_torque) == pytest.approx(torque, abs=1e-14)
@@ -81,7 +83,7 @@ def test_torque_ratio_first_order_formula():
         * FZF
         * L
         * math.sin(EPS)
-        / (u**2 * (math.cos(EPS) + L / R * np.sin(r.roll) * math.sin(EPS)))
+        / (u**2 * (math.cos(EPS) + L / R * np.sin(r.roll_into_turn) * math.sin(EPS)))
     )
     rel = np.abs(r.torque_per_lateral_acceleration / first - 1)
     ok = r.ok
@@ -113,12 +115,12 @@ def test_steer_ratio_exact_and_limit():
     for lean in (0.0, 3 * DEG):
         r = steady_turn(MTB, u, R, lean)
         exact = (
-            L * np.cos(r.roll) / (u**2 * (math.cos(EPS) + L / R * np.sin(r.roll) * math.sin(EPS)))
+            L * np.cos(r.roll) / (u**2 * (math.cos(EPS) + L / R * np.sin(r.roll_into_turn) * math.sin(EPS)))
         )
         np.testing.assert_allclose(r.steer_per_lateral_acceleration, exact, rtol=1e-13)
         limit = L * np.cos(r.roll) / (u**2 * math.cos(EPS))
         gap = np.abs(r.steer_per_lateral_acceleration / limit - 1)
-        assert np.all(gap <= L / R * np.abs(np.tan(r.roll)) * math.tan(EPS) + 1e-15)
+        assert np.all(gap <= L / R * np.abs(np.tan(r.roll_into_turn)) * math.tan(EPS) + 1e-15)
 
 
 def test_fig13_sign_reversal_and_order():
@@ -234,7 +236,8 @@ _ANGLE = st.floats(min_value=-1.0, max_value=1.0)
 def test_forward_and_comparison_invert_each_other(phi, phi_y, delta, tyre, case):
     """Forward (phi, phi_y, delta) -> (u, R); comparison (u, R, phi) -> phi_y, delta to 1e-10;
     prediction (u, R, phi_y) -> phi, delta likewise (degrees drawn, radians used)."""
-    fwd = steady_turn_forward(MTB, phi * DEG, phi_y * DEG, delta * DEG, tyres=tyre, load_case=case)
+    # ISO inputs: a left turn (delta > 0) leans left (roll -phi), the rider's lean phi_y
+    fwd = steady_turn_forward(MTB, -phi * DEG, phi_y * DEG, delta * DEG, tyres=tyre, load_case=case)
     assume(bool(fwd.ok))
     back = steady_turn_from_roll(MTB, fwd.speed, fwd.radius, fwd.roll, tyres=tyre, load_case=case)
     assert str(back.status) == "ok"
@@ -301,20 +304,14 @@ def test_per_point_status_not_silent_nan():
     R = np.array([12.0, 3.0, 12.0, 0.0, 12.0, 12.0])
     lean = np.radians([0.0, 0.0, 0.0, 0.0, 89.9, 0.0])
     r = steady_turn(MTB, u, R, lean, tyres="roland")
-    assert r.status.tolist() == [
-        "ok",
-        "steer beyond small-angle range",
-        "non-physical input",
-        "non-physical input",
-        "non-physical input",
-        "ok",
-    ]
-    assert "small-angle range" in r.reason[1] and "10 deg" in r.reason[1]
+    assert r.status.tolist() == ["ok", "ok", "infeasible", "infeasible", "infeasible", "ok"]
+    assert r.reason[1].startswith("steer beyond small-angle range") and "10 deg" in r.reason[1]
+    assert r.ok.tolist() == [True, False, False, False, False, True]
     assert "speed -1 m/s" in r.reason[2]
     assert "radius 0 m" in r.reason[3]
     assert "roll" in r.reason[4]
     assert r.reason[0] == r.reason[5] == ""
-    assert set(r.status.tolist()) <= set(STATUSES)
+    assert set(r.status.tolist()) <= set(RESULT_STATUSES)
     assert np.isfinite(r.steer[[0, 1, 5]]).all()  # beyond 10 deg the equations still evaluate
     assert math.degrees(r.steer[1]) > 10
     assert np.isnan(r.steer[[2, 3, 4]]).all()
@@ -329,12 +326,12 @@ def test_slip_the_tyre_law_cannot_give():
     heavy = steady_turn(
         MTB, [4.0, 4.0], 12.0, 0.0, tyres="roland", normal_loads=([300.0, 2100.0], [500.0, 2200.0])
     )
-    assert heavy.status.tolist() == ["ok", "slip beyond tyre law"]
+    assert heavy.status.tolist() == ["ok", "infeasible"]
     assert heavy.reason[1].startswith("rear tyre: roland tyre: cornering stiffness")
     assert np.isnan(heavy.steer[1]) and np.isnan(heavy.rear_slip[1])
     grip = Linear.fixed(3000.0, 40.0, friction=0.3, name="low-grip")
     r = steady_turn(MTB, [3.0, 6.0], 12.0, 0.0, tyres=grip)  # a_n/g = 0.08 and 0.31
-    assert r.status.tolist() == ["ok", "slip beyond tyre law"]
+    assert r.status.tolist() == ["ok", "infeasible"]
     assert "friction limit 0.3" in r.reason[1]
 
 
@@ -343,11 +340,11 @@ def test_forward_mode_non_physical_points():
     straight path with lateral acceleration: each non-physical, with its reason."""
     r = steady_turn_forward(
         MTB,
-        np.radians([10.0, 0.0, 10.0, 10.0]),
+        np.radians([-10.0, 0.0, -10.0, -10.0]),  # ISO roll: leaning left
         np.radians([0.0, 0.0, 10.0, 0.0]),
         np.radians([-3.0, 0.0, 3.0, 0.0]),
     )
-    assert r.status.tolist() == ["non-physical input"] * 4
+    assert r.status.tolist() == ["infeasible"] * 4
     assert "opposite sides" in r.reason[0]
     assert "straight running" in r.reason[1]
     assert "speed 0" in r.reason[2]
@@ -361,7 +358,7 @@ def test_benchmark_bicycles_and_tms():
     r = steady_turn("benchmark", 5.0, 20.0, 0.0, tyres="sharp")
     assert str(r.status) == "ok" and float(r.torque_per_lateral_acceleration) < 0
     tms = steady_turn("tms", [3.0, 5.0], 20.0)
-    assert tms.status.tolist() == ["non-physical input"] * 2
+    assert tms.status.tolist() == ["infeasible"] * 2
     assert "rear normal load" in tms.reason[0]
 
 
@@ -370,7 +367,7 @@ def test_bad_arguments_raise():
         steady_turn(MTB, 5.0, 12.0, load_case="subject-3")
     with pytest.raises(ParameterError, match="do not broadcast"):
         steady_turn(MTB, [1.0, 2.0], [10.0, 11.0, 12.0])
-    with pytest.raises(ParameterError, match="expected one of idealized"):
+    with pytest.raises(ParameterError, match="expected one of no-slip, roland, cain2012-sharp"):
         steady_turn(MTB, 5.0, 12.0, tyres="tubeless")
     with pytest.raises(ParameterError, match="expected a number"):
         steady_turn(MTB, "fast", 12.0)

@@ -43,7 +43,7 @@ def test_a_small_roll_matches_linear_steady_relation(v):
     # the torque is compared relative to the size of its two terms there.
     roll = np.radians(-0.1)
     r = trim(load_cornering_vehicle("benchmark"), v, roll=roll)
-    assert r.status == "converged"
+    assert r.status == "ok"
     d_phi, t_phi, scale = linear_steady_ratios(BENCH, v, with_scale=True)
     assert float(-r.steer / r.roll) == pytest.approx(d_phi, rel=1e-4)
     assert float(-r.steer_torque / r.roll) == pytest.approx(t_phi, rel=1e-4, abs=1e-4 * scale)
@@ -195,7 +195,7 @@ def test_e_left_and_right_turns_mirror_exactly(v, ay, ax, rho):
                                                       front_crown_radius=rho / 2)  # fmt: skip
     left = trim(veh, v, lateral_acceleration=ay, longitudinal_acceleration=ax)
     right = trim(veh, v, lateral_acceleration=-ay, longitudinal_acceleration=ax)
-    assert left.status == right.status == "converged"
+    assert left.status == right.status == "ok"
     for odd in ("roll", "steer", "sideslip", "yaw_rate", "steer_torque", "ground_steer"):
         assert float(getattr(right, odd)) == pytest.approx(-float(getattr(left, odd)), abs=1e-10)
     for k in COMPONENTS:
@@ -228,11 +228,11 @@ def test_reference_points_are_consistent():
 def test_bad_points_get_a_status_not_nan_silence():
     r = trim(load_cornering_vehicle("benchmark"), np.array([5.0, -1.0, 5.0]),
              radius=np.array([20.0, 20.0, 0.5]))  # fmt: skip
-    assert r.status.tolist() == ["converged", "no equilibrium", "no equilibrium"]
+    assert r.status.tolist() == ["ok", "failed", "failed"]
     assert "speed" in r.reason[1] and "radius" in r.reason[2]
     assert np.isnan(r.roll[1]) and np.isfinite(r.roll[0])
 
 
 def test_beyond_friction_flagged():
     r = trim(load_cornering_vehicle("benchmark"), 10.0, lateral_acceleration=9.0, friction=0.8)
-    assert str(r.status) == "beyond friction" and "friction" in str(r.reason)
+    assert str(r.status) == "infeasible" and "friction" in str(r.reason)

@@ -82,7 +82,7 @@ def test_quoted_example_is_of_the_same_size():
     # two big components within 15 % of the seed's, their sum aligning.
     r = trim(load_cornering_vehicle("sharp-limebeer-tourer", "mf-mc"), 20.0, lateral_acceleration=4.0,
              reference="mass-centre")  # fmt: skip
-    assert r.status == "converged"
+    assert r.status == "ok"
     normal, lateral = float(r.components["N"]), float(r.components["F"])
     assert normal == pytest.approx(42.3, rel=0.15)
     assert lateral == pytest.approx(-51.8, rel=0.15)
@@ -98,7 +98,7 @@ def test_braking_changes_only_the_tyre_components(tyre):
     base = trim(vehicle, 20.0, lateral_acceleration=4.0, reference="mass-centre")
     brake = trim(vehicle, 20.0, lateral_acceleration=4.0, longitudinal_acceleration=-6.0,
                  reference="mass-centre")  # fmt: skip
-    assert brake.status == "converged"
+    assert brake.status == "ok"
     assert brake.tyres["front"]["kappa"] == pytest.approx(brake.tyres["rear"]["kappa"], abs=1e-12)
     assert brake.tyres["front"]["kappa"] < 0
     d = {k: float(brake.components[k] - base.components[k]) for k in COMPONENTS}
@@ -197,7 +197,7 @@ def test_a_single_failing_point_reports_instead_of_crashing():
                            (load_cornering_vehicle("benchmark"), 1.0)):  # fmt: skip
         r = trim(vehicle, speed, lateral_acceleration=6.0)
         assert r.status.shape == ()
-        assert str(r.status) in ("no equilibrium", "beyond friction") and str(r.reason)
+        assert str(r.status) in ("infeasible", "not-converged") and str(r.reason)
 
 
 def test_braking_is_continuous_through_zero():

@@ -64,7 +64,7 @@ def place(p, roll, steer, pitch, rho_r=0.0, rho_f=0.0):
 def test_body_by_body_newton_euler(roll_deg, speed):
     v = CorneringVehicle.from_benchmark(BENCH)
     r = trim(v, speed, roll=-np.radians(roll_deg))
-    assert r.status == "converged"
+    assert r.status == "ok"
     p = BENCH.values
     roll, steer, pitch = float(r.roll), float(r.steer), float(r.pitch)
     R_B, R_H, world, c_rear, A, s_axis = place(p, roll, steer, pitch)

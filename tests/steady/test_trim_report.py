@@ -16,7 +16,7 @@ def test_quoted_example_rows_equal_api_and_cli(run_cli):
     for row, tyre in zip(rows[1:], (None, "mf-mc"), strict=True):
         r = trim(load_cornering_vehicle(TOURER, tyre), q["speed"],
                  lateral_acceleration=q["lateral_acceleration"], reference="mass-centre")  # fmt: skip
-        assert row[1] == "converged"
+        assert row[1] == "ok"
         assert float(row[2]) == pytest.approx(float(r.components["N"]), abs=0.05)
         assert float(row[3]) == pytest.approx(float(r.components["F"]), abs=0.05)
         argv = ["trim", TOURER, "--speed", q["speed"], "--lateral-acceleration",
@@ -35,12 +35,12 @@ def test_cli_trim_point_without_equilibrium_exits_1(run_cli):
     code, out, err = run_cli(["trim", "benchmark", "--speed", "5", "--radius", "0.5", "--json"])
     assert code == 1
     data = json.loads(out)
-    assert data["status"] == "no equilibrium" and "wheelbase" in data["reason"]
+    assert data["status"] == "failed" and "wheelbase" in data["reason"]
     code, out, err = run_cli(["trim", "benchmark", "--speed", "5", "--radius", "0.5"])
-    assert code == 1 and "no equilibrium" in out + err
+    assert code == 1 and "failed" in out + err
     # beyond friction keeps its numbers and is a success
     code, out, _ = run_cli(["trim", "benchmark", "--speed", "20", "--radius", "5", "--json"])
-    assert code == 0 and json.loads(out)["status"] == "beyond friction"
+    assert code == 0 and json.loads(out)["status"] == "infeasible"
 
 
 def test_cli_map_carries_on_past_failed_points(run_cli, tmp_path):

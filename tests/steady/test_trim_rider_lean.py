@@ -47,7 +47,7 @@ def balanced_roll(lean, a_over_g):
 def test_straight_running_with_a_leaning_rider(lean_deg):
     lean = np.radians(lean_deg)
     r = trim(VEHICLE, 4.0, lateral_acceleration=0.0, rider_lean=lean)
-    assert r.status == "converged"
+    assert r.status == "ok"
     assert float(r.roll) == pytest.approx(balanced_roll(lean, 0.0), abs=1e-10)
     assert abs(float(r.steer)) < 1e-10  # a straight path needs no steer
     # leaning the body right (positive ISO) rolls the frame left
@@ -59,7 +59,7 @@ def test_turn_with_a_leaning_rider(lean_deg):
     # large radius: the steer (1e-4 rad) moves the support line negligibly (2e-6 rad of roll)
     lean, V, R = np.radians(lean_deg), 40.0, 1.0e4
     r = trim(VEHICLE, V, radius=R, rider_lean=lean)
-    assert r.status == "converged"
+    assert r.status == "ok"
     assert float(r.roll) == pytest.approx(balanced_roll(lean, V**2 / R / BENCH["g"]), abs=5e-6)
 
 
@@ -67,7 +67,7 @@ def test_leaning_into_the_turn_reduces_the_frame_roll_and_mirrors():
     lean = np.radians(np.array([-4.0, 0.0, 4.0]))  # ISO: negative leans left, into a left turn
     left = trim(VEHICLE, 6.0, radius=15.0, rider_lean=lean)
     right = trim(VEHICLE, 6.0, radius=-15.0, rider_lean=-lean)
-    assert (left.status == "converged").all()
+    assert (left.status == "ok").all()
     roll = -left.roll  # leaning left is negative ISO roll
     assert roll[0] < roll[1] < roll[2]  # body in -> frame more upright; body out -> more roll
     np.testing.assert_allclose(right.roll, -left.roll, rtol=1e-10)

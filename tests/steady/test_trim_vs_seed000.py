@@ -61,7 +61,7 @@ def both(radius):
     # the trim's ISO left turn (R > 0) is the simple model's turn-relative positive turn
     t = trim(TRIM_VEHICLE, SPEEDS, radius=radius)
     s = steady_turn(SIMPLE_VEHICLE, SPEEDS, radius)
-    assert (t.status == "converged").all() and (s.status == "ok").all()
+    assert (t.status == "ok").all() and (s.status == "ok").all()
     return t, s
 
 

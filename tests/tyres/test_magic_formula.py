@@ -23,7 +23,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from singletrack.errors import ParameterError
-from singletrack.tyres.contact import CONTACT_TYRES, ContactTyre, contact_tyre
+from singletrack.tyres.contact import ContactTyre
+from singletrack.tyres.registry import TYRES, contact_tyre
 from singletrack.tyres.magic_formula import (
     MF_MC_COEFFICIENTS,
     MagicFormulaMC,
@@ -375,16 +376,16 @@ def test_sharp_limebeer_saturation_and_linear_option() -> None:
 
 
 def test_named_laws() -> None:
-    """The names of issue 5 item 2 in CONTACT_TYRES, each a ContactTyre, with the right set."""
-    for name in ("mf-mc", "mf-mc-front-120-70", "mf-mc-rear-180-55", "sharp-limebeer"):
-        assert name in CONTACT_TYRES
+    """The named laws in the one registry, each a ContactTyre, with the right set."""
+    for name in ("mf-mc", "mf-mc-front-120-70", "mf-mc-rear-180-55", "sharp-limebeer-2001"):
+        assert name in TYRES
     assert contact_tyre("mf-mc", "front").name == "mf-mc-front-120-70"
     assert contact_tyre("MF-MC", "rear").name == "mf-mc-rear-180-55"
     assert contact_tyre("mf-mc-front-120-70", "rear").crown_radius == 0.06
     assert contact_tyre("mf-mc-rear-180-55", "front").nominal_load == 1600.0
-    assert contact_tyre("sharp-limebeer", "front").C_Fa == 1.85e4
-    assert contact_tyre("sharp-limebeer", "rear").n_a == 1.9
-    for name in ("mf-mc", "sharp-limebeer"):
+    assert contact_tyre("sharp-limebeer-2001", "front").C_Fa == 1.85e4
+    assert contact_tyre("sharp-limebeer-2001", "rear").n_a == 1.9
+    for name in ("mf-mc", "sharp-limebeer-2001"):
         law = contact_tyre(name, "front")
         assert isinstance(law, ContactTyre) and law.no_slip is False
     assert float(lateral_force("mf-mc", 0.0, 0.2, 1000.0)) > 0
@@ -430,7 +431,25 @@ def test_linearised_set_matches_the_law_at_small_slip():
 
 
 def test_issue_names_for_the_laws():
-    from singletrack.tyres.contact import CONTACT_TYRES, contact_tyre
+    from singletrack.tyres.registry import ALIASES, TYRES, canonical_name, contact_tyre
 
-    assert {"no-slip", "linear", "magic-formula", "mf-mc", "sharp-limebeer"} <= set(CONTACT_TYRES)
+    # one unique canonical name per law and data set; former names resolve to exactly one
+    assert {"no-slip", "mf-mc-linearised", "mf-mc", "sharp-limebeer-2001", "cain2012-sharp"} <= set(TYRES)
+    assert not set(ALIASES) & set(TYRES)
+    assert {canonical_name(a) for a in ("linear", "magic-formula", "sharp-limebeer", "sharp")} == {
+        "mf-mc-linearised", "mf-mc", "sharp-limebeer-2001", "cain2012-sharp"}
     assert type(contact_tyre("magic-formula", "front")) is type(contact_tyre("mf-mc", "front"))
+
+
+def test_relaxation_lengths_where_the_data_give_them():
+    """Sharp & Limebeer (2001): 0.25 m for both tyres; MF-MC (Evangelou 2004):
+    sigma = K_ya0 (c0 + c1 V + c2 V^2); no-slip 0; Cain & Perkins (2012) sets: not given."""
+    from singletrack.tyres.magic_formula import load_mf_mc_sets, mf_mc, sharp_limebeer
+
+    assert float(sharp_limebeer("rear").relaxation_length(1500.0, 20.0)) == 0.25
+    c0, c1, c2 = load_mf_mc_sets()["front_120_70_ZR17"]["relaxation"]
+    law = mf_mc("front")
+    expected = float(law.cornering_stiffness(1100.0)) * (c0 + c1 * 30.0 + c2 * 900.0)
+    assert float(law.relaxation_length(1100.0, 30.0)) == pytest.approx(expected, rel=1e-12)
+    assert float(contact_tyre("no-slip", "front").relaxation_length(1000.0, 10.0)) == 0.0
+    assert np.isnan(contact_tyre("roland", "front").relaxation_length(1000.0, 10.0))

@@ -57,7 +57,7 @@ def test_idealized_tyre():
 def test_every_law_follows_the_protocol():
     for tyre in (Idealized(), Linear.roland(), Linear.sharp(), Linear.fixed(3000.0, 40.0)):
         assert isinstance(tyre, TyreModel)
-    assert [tyre_model(n).name for n in TYRE_MODEL_NAMES] == ["idealized", "roland", "sharp"]
+    assert [tyre_model(n).name for n in TYRE_MODEL_NAMES] == ["no-slip", "roland", "cain2012-sharp"]
 
 
 @settings(max_examples=200, deadline=None)
@@ -115,8 +115,8 @@ def test_optional_limits_and_unloaded_wheel():
 
 def test_pairs_and_bad_names():
     front, rear = tyre_pair(("roland", Linear.sharp()))
-    assert (front.name, rear.name) == ("roland", "sharp")
-    with pytest.raises(ParameterError, match="expected one of idealized, roland, sharp"):
+    assert (front.name, rear.name) == ("roland", "cain2012-sharp")
+    with pytest.raises(ParameterError, match="expected one of no-slip, roland, cain2012-sharp"):
         tyre_model("slick")
     with pytest.raises(ParameterError, match="pair"):
         tyre_pair(("roland", "sharp", "roland"))

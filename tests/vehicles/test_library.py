@@ -1,52 +1,35 @@
-"""The built-in vehicle library: the measured BicycleParameters sets, their documented
-inconsistencies (KNOWN_INCONSISTENCIES), rider combinations and name resolution."""
+"""The built-in vehicle library: the measured BicycleParameters sets, their measurement
+inconsistencies (warnings, errors with strict), rider combinations and name resolution."""
 
 from __future__ import annotations
 
 import re
+import warnings
 from importlib import resources
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from singletrack.errors import ParameterError, UnknownVehicleError
+from singletrack.errors import MeasurementWarning, ParameterError, UnknownVehicleError
 from singletrack.vehicles import builtin_vehicles, load_vehicle, read_benchmark_txt
-from singletrack.vehicles.library import KNOWN_INCONSISTENCIES, RIDER_COMBINATIONS
+from singletrack.vehicles.library import RIDER_COMBINATIONS
 
 LIBRARY = Path(str(resources.files("singletrack.vehicles") / "library"))
-TRIANGLE = sorted(k for k, v in KNOWN_INCONSISTENCIES.items() if "triangle_inequality" in v)
-_BODY_FIELDS = {"rear frame": "B", "front frame": "H"}
+
+#: The measured sets that break the triangle inequality of a body's principal moments, with the
+#: body, the principal moments and the excess as BicycleParameters' files give them (computed
+#: independently below with numpy's eigvalsh).
+TRIANGLE = {
+    "browser": ("B", ("0.481", "0.806", "1.316"), "0.030"),
+    "yellow": ("H", ("0.0261", "0.1200", "0.1484"), "0.0023"),
+    "yellowrev": ("H", ("0.0269", "0.1195", "0.1499"), "0.0035"),
+}
 
 
 def _file(bp_dir: Path, key: str) -> Path:
     (path,) = [p for p in bp_dir.glob("*Benchmark.txt") if p.name.lower() == f"{key}benchmark.txt"]
     return path
-
-
-def test_known_triangle_inequality_entries():
-    assert TRIANGLE == ["browser", "yellow", "yellowrev"]
-
-
-@pytest.mark.parametrize("key", TRIANGLE)
-def test_known_inconsistency_is_real(key, bp_dir):
-    """Reading the measured file without the waiver raises ParameterError naming the file and
-    a field of the body the KNOWN_INCONSISTENCIES text names; with the waiver it loads."""
-    text = KNOWN_INCONSISTENCIES[key]["triangle_inequality"]
-    body = next(b for b in _BODY_FIELDS if b in text)
-    path = _file(bp_dir, key)
-    with pytest.raises(ParameterError) as info:
-        read_benchmark_txt(path)
-    message = str(info.value)
-    assert path.name in message
-    assert "triangle inequality" in message
-    field = re.search(r"field '(\w+)'", message).group(1)
-    assert field.startswith("I" + _BODY_FIELDS[body]), (field, body)
-    if "(IByy)" in text:
-        assert field == "IByy"
-    bike = read_benchmark_txt(path, waive=("triangle_inequality",))
-    assert bike.waived == ("triangle_inequality",)
-    assert load_vehicle(key).waived == ("triangle_inequality",)
 
 
 def _decimals(token: str) -> int:
@@ -57,55 +40,58 @@ def _same_to_printed(printed: str, value: float) -> bool:
     return round(value, _decimals(printed)) == float(printed)
 
 
-@pytest.mark.parametrize("key", TRIANGLE)
-def test_known_inconsistency_numbers(key, bp_dir):
-    """The numbers quoted in each KNOWN_INCONSISTENCIES text (principal moments, the excess of the
-    largest over the sum of the other two, its percentage and its ratio to the stated Iyy
-    uncertainty) equal what the measured file gives, to the printed digits."""
-    text = KNOWN_INCONSISTENCIES[key]["triangle_inequality"]
-    body = _BODY_FIELDS[next(b for b in _BODY_FIELDS if b in text)]
-    bike = read_benchmark_txt(_file(bp_dir, key), waive=("triangle_inequality",))
+@pytest.mark.parametrize("key", sorted(TRIANGLE))
+def test_measurement_inconsistency_warns_and_strict_raises(key, bp_dir):
+    """Reading the measured file gives one warning naming the file, a field of the right body
+    and the size of the violation; the set computes; strict=True raises ParameterError."""
+    body, moments_printed, excess_printed = TRIANGLE[key]
+    path = _file(bp_dir, key)
+    bike = read_benchmark_txt(path)
+    (message,) = bike.measurement_warnings
+    assert path.name in message and "triangle inequality" in message
+    field = re.search(r"field '(\w+)", message).group(1)
+    assert field.startswith("I" + body), (field, body)
     ixx, izz, ixz, iyy = (bike[f"I{body}{a}"] for a in ("xx", "zz", "xz", "yy"))
-    xz_principal = np.linalg.eigvalsh([[ixx, ixz], [ixz, izz]])
-    moments = np.sort([*xz_principal, iyy])
+    moments = np.sort([*np.linalg.eigvalsh([[ixx, ixz], [ixz, izz]]), iyy])
     excess = moments[2] - moments[0] - moments[1]
-    printed = re.search(r"principal moments ([\d.]+), ([\d.]+) and ([\d.]+)", text).groups()
-    for token, value in zip(printed, moments, strict=True):
+    for token, value in zip(moments_printed, moments, strict=True):
         assert _same_to_printed(token, value), (token, value)
-    by = re.search(r" by ([\d.]+) kg m\^2", text).group(1)
-    assert _same_to_printed(by, excess), (by, excess)
-    assert excess > 0
-    unc = bike.uncertainties[f"I{body}yy"]
-    if pct := re.search(r"\(([\d.]+) %\)", text):
-        assert _same_to_printed(pct.group(1), 100 * excess / moments[2]), pct.group(1)
-    if stated := re.search(r"uncertainty \(([\d.]+)\)|uncertainties \(([\d.]+)\)", text):
-        token = next(t for t in stated.groups() if t)
-        assert _same_to_printed(token, unc), (token, unc)
-    if times := re.search(r"about ([\d.]+) (?:times|stated)", text):
-        assert _same_to_printed(times.group(1), excess / unc), (times.group(1), excess / unc)
-    if "about one" in text:
-        assert round(excess / unc) == 1
+    assert _same_to_printed(excess_printed, excess) and excess > 0
+    size = float(re.search(r" by ([\d.e-]+) kg m\^2", message).group(1))
+    assert size == pytest.approx(excess, rel=2e-3)
+    with pytest.warns(MeasurementWarning, match=re.escape(path.name)):
+        load_vehicle(path)
+    with pytest.raises(ParameterError, match=r"triangle inequality.*strict"):
+        load_vehicle(path, strict=True)
+    with pytest.raises(ParameterError, match="strict"):
+        load_vehicle(key, strict=True)
+    assert load_vehicle(key).measurement_warnings
 
 
-def test_two_mass_skate_needs_its_waiver(bp_dir):
-    """KNOWN_INCONSISTENCIES["tms"]: zero radii and masses by design (Kooijman et al. 2011)."""
-    assert set(KNOWN_INCONSISTENCIES["tms"]) == {"point_bodies"}
-    with pytest.raises(ParameterError, match="'rR'"):
-        read_benchmark_txt(bp_dir / "TmsBenchmark.txt")
+def test_two_mass_skate_loads_as_point_bodies(bp_dir):
+    """The two-mass-skate (Kooijman et al. 2011): zero radii, masses and inertias by design are
+    consistent point bodies, accepted from the file without any waiver; an inconsistent zero
+    (a wheel of zero radius that has mass) is still an error."""
+    tms = read_benchmark_txt(bp_dir / "TmsBenchmark.txt")
+    assert tms["rR"] == 0.0 and tms.waived == () and tms.measurement_warnings == ()
     assert load_vehicle("tms")["rR"] == 0.0
+    with pytest.raises(ParameterError, match="'rR'"):
+        tms.replace(mR=1.0, IRxx=0.1, IRyy=0.1)
 
 
-def test_every_other_measured_file_loads_without_waivers(bp_dir, measured_files):
-    """Only the files listed in KNOWN_INCONSISTENCIES need a waiver."""
-    loaded = []
-    for name in measured_files:
-        key = name.removesuffix("Benchmark.txt").lower()
-        if key in KNOWN_INCONSISTENCIES:
-            continue
-        bike = read_benchmark_txt(bp_dir / name)
-        assert bike.waived == ()
-        loaded.append(key)
-    assert len(loaded) == len(measured_files) - len(KNOWN_INCONSISTENCIES) >= 8
+def test_every_other_measured_file_loads_without_warnings(bp_dir, measured_files):
+    """Only the files of TRIANGLE carry a measurement warning."""
+    clean = []
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", MeasurementWarning)
+        for name in measured_files:
+            key = name.removesuffix("Benchmark.txt").lower()
+            bike = read_benchmark_txt(bp_dir / name)
+            assert bool(bike.measurement_warnings) == (key in TRIANGLE), key
+            if key not in TRIANGLE:
+                load_vehicle(bp_dir / name)
+                clean.append(key)
+    assert len(clean) == len(measured_files) - len(TRIANGLE) >= 8
 
 
 @pytest.mark.parametrize("name", sorted(RIDER_COMBINATIONS))
@@ -115,7 +101,7 @@ def test_rider_combinations_validate_without_waivers(name):
     from singletrack.vehicles import BenchmarkParameters
 
     bike = load_vehicle(name)
-    BenchmarkParameters(bike.values, name=name)  # raises if invalid
+    assert BenchmarkParameters(bike.values, name=name, strict=True).measurement_warnings == ()
     assert bike["mB"] > load_vehicle(RIDER_COMBINATIONS[name][0])["mB"] + 50
 
 

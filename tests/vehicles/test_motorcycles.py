@@ -115,7 +115,7 @@ def test_every_builtin_motorcycle_trims_at_a_moderate_point():
 
         r = trim(load_cornering_vehicle(name), 15.0, lateral_acceleration=3.0,
                  reference="mass-centre")  # fmt: skip
-        assert r.status == "converged", (name, r.reason)
+        assert r.status == "ok", (name, r.reason)
         d = derived_quantities(load_cornering_vehicle(name).bicycle)
         assert float(d["mT"]) > 100.0
 

@@ -38,8 +38,6 @@ def test_names_and_units():
         ({"lam": math.pi / 2}, "lam"),
         ({"lam": -1.6}, "lam"),
         ({"IHxz": 0.03}, "IHxz"),  # IHxx IHzz = 4.2e-4 < 9e-4
-        ({"IByy": 13.0}, "IByy"),
-        ({"IFyy": 0.3}, "IFyy"),  # > 2 IFxx
         ({"IRxx": -0.06}, "IRxx"),
         ({"zH": float("nan")}, "zH"),
         ({"xB": float("inf")}, "xB"),
@@ -50,6 +48,22 @@ def test_invalid_parameter_names_the_field(changes, field):
     p = {**BENCH.as_dict(), **changes}
     with pytest.raises(ParameterError, match=f"my.toml: field '{field}'"):
         validate_parameters(p, "my.toml")
+
+
+@pytest.mark.parametrize(("changes", "field"), [({"IByy": 13.0}, "IByy"), ({"IFyy": 0.3}, "IFyy")])
+def test_triangle_inequality_is_a_measurement_warning(changes, field):
+    """The triangle inequality of principal moments (IFyy > 2 IFxx for a wheel) is what measured
+    data routinely break: one message naming the file, the field and the excess, no error;
+    strict=True raises it."""
+    p = {**BENCH.as_dict(), **changes}
+    (message,) = validate_parameters(p, "my.toml")
+    assert message.startswith(f"my.toml: field '{field}'") and "triangle inequality" in message
+    excess = {"IByy": 13.0 - (9.2 + 2.8), "IFyy": 0.3 - 2 * 0.1405}[field]
+    if field == "IFyy":
+        assert f"by {excess:.3g} kg m^2" in message
+    with pytest.raises(ParameterError, match=f"my.toml: field '{field}'.*strict"):
+        validate_parameters(p, "my.toml", strict=True)
+    assert BenchmarkParameters(p, source="my.toml").measurement_warnings == (message,)
 
 
 def test_missing_and_unknown_keys():

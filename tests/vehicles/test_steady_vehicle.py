@@ -10,12 +10,16 @@ from pathlib import Path
 import pytest
 
 from singletrack.errors import DataFormatError, ParameterError, UnknownVehicleError
-from singletrack.vehicles import builtin_vehicles, derived_quantities, load_vehicle
+from singletrack.vehicles import (
+    builtin_vehicles,
+    derived_quantities,
+    load_steady_vehicle,
+    load_vehicle,
+)
 from singletrack.vehicles.static_loads import (
     LoadCase,
     SteadyVehicle,
     is_steady_file,
-    load_steady_vehicle,
     read_steady_toml,
     steady_vehicle_from_benchmark,
     write_steady_toml,
@@ -72,8 +76,12 @@ def test_library_lists_both_kinds_and_keeps_benchmark_names():
     cornering = set(builtin_vehicles("cornering"))  # the motorcycles (vehicles/motorcycles.py)
     assert set(builtin_vehicles("benchmark")) | {"mtb-instrumented"} | cornering == set(every)
     assert load_vehicle("benchmark")["w"] == 1.02  # benchmark names unaffected
-    with pytest.raises(UnknownVehicleError, match="steady-kind built-in"):
-        load_vehicle("mtb-instrumented")
+    # one loader for every kind; the linear model says in one line why it cannot take it
+    assert load_vehicle("mtb-instrumented").static_loads().loads() == (267.0, 508.0)
+    from singletrack.vehicles import as_benchmark
+
+    with pytest.raises(ParameterError, match="geometry and static wheel loads only"):
+        as_benchmark("mtb-instrumented")
 
 
 @pytest.mark.parametrize("name", sorted(builtin_vehicles("benchmark")))

@@ -14,7 +14,6 @@ from singletrack.vehicles import (
     read_vehicle_file,
     write_toml,
 )
-from singletrack.vehicles.library import KNOWN_INCONSISTENCIES
 
 
 @pytest.mark.parametrize("name", ["benchmark", "rsb1", "ezrsb", "browser", "pista", "tms"])
@@ -56,9 +55,7 @@ def test_benchmark_txt_equals_builtin_benchmark(bp_dir):
 def test_benchmark_txt_uncertainties_and_extras(bp_dir):
     """``value+/-uncertainty`` is split; Silver's extra yB, yH, IRzz, IFzz fields are checked
     (lateral offsets 0, axisymmetric wheels) and set aside, not kept as parameters."""
-    browser = read_benchmark_txt(
-        bp_dir / "BrowserBenchmark.txt", waive=tuple(KNOWN_INCONSISTENCIES["browser"])
-    )
+    browser = read_benchmark_txt(bp_dir / "BrowserBenchmark.txt")
     assert browser["w"] == 1.121
     assert browser.uncertainties["w"] == 0.002
     assert browser.uncertainties["IByy"] == 0.00400774617153

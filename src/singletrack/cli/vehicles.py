@@ -39,6 +39,28 @@ def register(app: typer.Typer) -> None:
         from singletrack.vehicles import PARAMETER_UNITS, derived_quantities, load_vehicle
 
         bike = load_vehicle(vehicle)
+        if not bike.has_bodies:  # geometry and static loads only
+            import dataclasses
+
+            loads = bike.static_loads()
+            fields = {f.name: getattr(loads, f.name) for f in dataclasses.fields(loads)
+                      if isinstance(getattr(loads, f.name), float)}  # fmt: skip
+            cases = {k: {"front_N": c.front, "rear_N": c.rear} for k, c in loads.load_cases.items()}
+            if as_json:
+                emit_json({"name": bike.name, "description": bike.description,
+                           "source": bike.source, "geometry": fields, "load_cases": cases})  # fmt: skip
+                return
+            console.print(f"[bold]{bike.name}[/bold]: {bike.description} (geometry and static "
+                          "loads only)")  # fmt: skip
+            table = Table("geometry", "value (SI, rad)")
+            for k, v in fields.items():
+                table.add_row(k, f"{v:.6g}")
+            console.print(table)
+            table = Table("load case", "front (N)", "rear (N)")
+            for k, c in cases.items():
+                table.add_row(k, f"{c['front_N']:.6g}", f"{c['rear_N']:.6g}")
+            console.print(table)
+            return
         derived = {k: float(v) for k, v in derived_quantities(bike).items()}
         derived["head_angle_deg"] = math.degrees(derived["head_angle"])
         if as_json:

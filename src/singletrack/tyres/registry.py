@@ -132,9 +132,13 @@ def lateral_tyre(spec: Any, source: str = "tyre") -> TyreModel:
         return spec
     if not isinstance(spec, str):
         raise ParameterError(f"{source}: tyre {spec!r}: expected a tyre name or a TyreModel")
-    entry = TYRES[canonical_name(spec, source)]
+    lateral = ", ".join(n for n, e in TYRES.items() if e.lateral is not None)
+    key = ALIASES.get(spec.strip().lower(), spec.strip().lower())
+    if key not in TYRES:
+        raise ParameterError(f"{source}: tyre {spec!r}: expected one of {lateral} (Cain & "
+                             "Perkins 2012 Table 1) or a TyreModel instance")  # fmt: skip
+    entry = TYRES[key]
     if entry.lateral is None:
-        lateral = ", ".join(n for n, e in TYRES.items() if e.lateral is not None)
         raise ParameterError(f"{source}: tyre {spec!r} is a full contact law for the trim: "
                              f"the simple steady model takes one of {lateral}")  # fmt: skip
     return entry.lateral()

@@ -188,6 +188,10 @@ class Vehicle:
         """A new, validated vehicle: field names (``rear_tyre``, ``aero``, ...) change fields,
         benchmark parameter names (``w``, ``mB``, ...) change the bodies as stored."""
         params = {k: changes.pop(k) for k in list(changes) if k in BENCHMARK_PARAMETER_NAMES}
+        unknown = sorted(set(changes) - {f.name for f in dataclasses.fields(self)})
+        if unknown:
+            raise ParameterError(f"{self.name}: unknown field(s) or parameter(s) {unknown}: "
+                                 f"expected vehicle fields or {', '.join(BENCHMARK_PARAMETER_NAMES)}")  # fmt: skip
         if params:
             bicycle = self._require_bodies("changing benchmark parameters").replace(**params)
             changes["bicycle"] = bicycle

@@ -132,7 +132,7 @@ def _load_builtin(name: str) -> Vehicle:
             name=name,
             description=f"BicycleParameters '{bike_name}' with rider Jason ({path.name})",
         )
-        return Vehicle.from_benchmark(dataclasses.replace(bicycle, source=source))
+        return Vehicle.from_benchmark(bicycle)
     if kind == "steady":
         loads = read_steady_toml(path)
         return Vehicle.from_static_loads(dataclasses.replace(loads, name=name, source=source))

@@ -36,7 +36,7 @@ WORKED_POINT: dict[str, Any] = {
 #: Quantities in the worked-point table: (attribute, label, factor to the shown unit, unit).
 WORKED_COLUMNS: tuple[tuple[str, str, float, str], ...] = (
     ("lateral_acceleration", "a_n", 1.0, "m/s^2"),
-    ("roll", "phi", 180 / math.pi, "deg"),
+    ("roll_into_turn", "phi", 180 / math.pi, "deg"),
     ("steer", "delta", 180 / math.pi, "deg"),
     ("ground_steer", "delta'", 180 / math.pi, "deg"),
     ("front_camber", "gamma_f", 180 / math.pi, "deg"),
@@ -104,14 +104,14 @@ def independent_checks() -> dict[str, float]:
     phi = np.radians(np.linspace(3.0, 30.0, 10))[:, None, None]
     phi_y = np.radians(np.array([-3.0, 0.0, 3.0]))[None, :, None]
     delta = np.radians(np.linspace(0.5, 9.0, 8))[None, None, :]
-    fwd = steady_turn_forward(sv, phi, phi_y, delta, tyres="roland")
+    fwd = steady_turn_forward(sv, -phi, phi_y, delta, tyres="roland")  # ISO roll: leaning left
     ok = fwd.ok
     back = steady_turn_from_roll(sv, fwd.speed[ok], fwd.radius[ok], fwd.roll[ok], tyres="roland")
     out["forward -> comparison, max |delta error| (rad)"] = _max_abs(back.steer - fwd.steer[ok])
     out["forward -> comparison, max |phi_y error| (rad)"] = _max_abs(
         back.rider_lean - fwd.rider_lean[ok]
     )
-    mirror = steady_turn_forward(sv, -phi, -phi_y, -delta, tyres="roland")
+    mirror = steady_turn_forward(sv, phi, -phi_y, -delta, tyres="roland")
     out["mirror symmetry, max |T(x) + T(-x)| (N m)"] = _max_abs(
         (mirror.steer_torque + fwd.steer_torque)[ok]
     )
