@@ -18,7 +18,7 @@ from singletrack.steady.low_speed import (
 )
 from singletrack.steady.trim import COMPONENTS, trim
 from singletrack.vehicles import derived_quantities, load_vehicle
-from singletrack.vehicles import CorneringVehicle, load_cornering_vehicle
+from singletrack.vehicles import BenchmarkParameters, CorneringVehicle, load_cornering_vehicle
 
 BENCH = load_vehicle("benchmark")
 
@@ -150,7 +150,7 @@ def point_mass_bicycle(rho):
     for k in ("IRxx", "IRyy", "IBxx", "IByy", "IBzz", "IBxz", "IHxx", "IHyy", "IHzz", "IHxz",
               "IFxx", "IFyy"):
         p[k] = 0.0
-    bike = BENCH.__class__(values=p, name="point-mass benchmark",
+    bike = BenchmarkParameters(values=p, name="point-mass benchmark",
                            waived=("point_bodies", "triangle_inequality"))  # fmt: skip
     return CorneringVehicle.from_benchmark(bike, rear_crown_radius=rho, front_crown_radius=rho)
 

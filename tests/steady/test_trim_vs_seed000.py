@@ -85,7 +85,7 @@ def test_frame_roll_differs_by_the_support_line_shift(radius):
     t, s = both(radius)
     d_phi = T_C * X_T * s.steer / (POINT["w"] * H)
     tol = 2e-3 + 30 * s.roll**2  # the first-order form loses O(phi^2)
-    close(s.roll - (-t.roll), d_phi, tol)
+    close(t.roll - s.roll, d_phi, tol)  # both ISO: into the turn is -roll
     close(s.front_camber - t.tyres["front"]["gamma"], d_phi, tol)
 
 
