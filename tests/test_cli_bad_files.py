@@ -4,6 +4,7 @@ the CLI, ``singletrack: error: FILE...``, naming the file and the offending fiel
 
 from __future__ import annotations
 
+import json
 import os
 import re
 import subprocess
@@ -74,11 +75,29 @@ def _check(code: int, out: str, err: str, name: str) -> None:
     assert re.search(EXPECTED[name], line), (EXPECTED[name], line)
 
 
+#: Files that break only a routine measurement check (the triangle inequality of principal
+#: moments): they compute with one warning line; with --strict they are errors like the rest.
+MEASUREMENT = {"triangle_inequality.toml", "WheelTriangleBenchmark.txt"}
+
+
 @pytest.mark.parametrize("name", sorted(EXPECTED))
 def test_bad_file_in_process(name, run_cli):
-    """`singletrack show FILE` via singletrack.cli.main."""
-    code, out, err = run_cli(["show", str(BAD_DIR / name)])
+    """`singletrack show FILE` via singletrack.cli.main (--strict for measurement checks)."""
+    strict = ["--strict"] if name in MEASUREMENT else []
+    code, out, err = run_cli(["show", str(BAD_DIR / name), *strict])
     _check(code, out, err, name)
+
+
+@pytest.mark.parametrize("name", sorted(MEASUREMENT))
+def test_measurement_inconsistency_warns_and_computes(name, run_cli):
+    """Without --strict: exit 0, the numbers on stdout, one warning line on stderr naming the
+    file, the field and the size of the violation."""
+    code, out, err = run_cli(["show", str(BAD_DIR / name), "--json"])
+    assert code == 0, err
+    assert json.loads(out)["parameters"]
+    lines = err.splitlines()
+    assert len(lines) == 1 and lines[0].startswith("singletrack: warning:"), err
+    assert name in lines[0] and re.search(EXPECTED[name], lines[0]) and " by " in lines[0]
 
 
 @pytest.mark.parametrize("name", ["negative_mass.toml", "DuplicateKeyBenchmark.txt"])

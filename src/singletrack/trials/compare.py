@@ -48,8 +48,9 @@ def model_predictions(blocks: pd.DataFrame, metas: dict[str, TrialMeta],
     for trial_id, rows in steady.groupby("trial", sort=False):
         vehicle = steady_vehicle_of(metas[str(trial_id)])
         for tyre in tyres:
+            # turn-relative data as a left turn (R > 0) in the model's ISO signs: roll = -phi
             r = steady_turn_from_roll(vehicle, rows.speed.to_numpy(),
-                                      rows.model_radius.to_numpy(), rows.roll.to_numpy(),
+                                      rows.model_radius.to_numpy(), -rows.roll.to_numpy(),
                                       tyres=tyre)  # fmt: skip
             steady.loc[rows.index, f"rider_lean_{tyre}"] = r.rider_lean
             steady.loc[rows.index, f"steer_{tyre}"] = r.steer

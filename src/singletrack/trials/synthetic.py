@@ -50,7 +50,7 @@ def synthetic_trial(meta: TrialMeta, speed: float, rider_lean: float = 0.0, *,
     """
     R = meta.nominal_radius if radius is None else radius
     model = steady_turn(steady_vehicle_of(meta), speed, R, rider_lean, tyres=tyres)
-    if str(model.status) not in ("ok", "steer beyond small-angle range"):
+    if str(model.status) != "ok":
         raise ValueError(f"synthetic trial {meta.id}: the model has no steady turn ({model.reason})")
     rng = np.random.default_rng(seed)
     straight, ramp = 3.0, 2.0
@@ -59,7 +59,7 @@ def synthetic_trial(meta: TrialMeta, speed: float, rider_lean: float = 0.0, *,
     x = np.clip((t - straight) / ramp, 0.0, 1.0)
     k = x * x * (3.0 - 2.0 * x)
     s = meta.turn_sign
-    phi = -s * float(model.roll) * k  # ISO roll (positive right)
+    phi = -s * float(model.roll_into_turn) * k  # ISO roll (positive right)
     delta = s * float(model.steer) * k
     torque = s * float(model.steer_torque) * k
     r = s * speed / R * k
@@ -91,7 +91,7 @@ def synthetic_trial(meta: TrialMeta, speed: float, rider_lean: float = 0.0, *,
         "gyro_2": gyro[1] + n * 0.005 * rng.standard_normal(t.size),
         "gyro_3": gyro[2] + n * 0.005 * rng.standard_normal(t.size),
     }
-    truth = {"speed": speed, "radius": R, "roll": float(model.roll),
+    truth = {"speed": speed, "radius": R, "roll": float(model.roll_into_turn),
              "steer": float(model.steer), "steer_torque": float(model.steer_torque),
              "rider_lean": rider_lean, "steady_start": straight + ramp}  # fmt: skip
     return signals, truth
