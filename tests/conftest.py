@@ -1,12 +1,13 @@
 """Shared fixtures: paths to the reference data, a bicycleparameters runner and a CLI runner.
 
-Reference data live in ``../shared/data`` (see its README.md): the BicycleParameters measured
-bicycles (``bicycleparameters/*Benchmark.txt``, z down, Meijaard et al. 2007 parameterisation).
+Reference data live in ``tests/data/reference`` (provenance in its README.md): the
+BicycleParameters measured bicycles (``bicycleparameters/*Benchmark.txt``, z down, Meijaard et
+al. (2007) parameterisation), the motorcycle source sets and the MF-MC tyre coefficients. The
+suite reads nothing outside the repository.
 """
 
 from __future__ import annotations
 
-import os
 import warnings
 from collections.abc import Callable
 from pathlib import Path
@@ -16,26 +17,13 @@ import pytest
 from scipy.optimize import linear_sum_assignment
 
 REPO = Path(__file__).resolve().parents[1]
-
-
-def _find_shared_data() -> Path:
-    """``$SINGLETRACK_SHARED_DATA``, else ``../shared/data`` next to the checkout, else the
-    workplace's ``/work/shared/data`` (a clone made elsewhere still finds it)."""
-    candidates = [Path(p) for p in (os.environ.get("SINGLETRACK_SHARED_DATA"),) if p]
-    candidates += [REPO.parent / "shared" / "data", Path("/work/shared/data")]
-    return next((c for c in candidates if c.is_dir()), candidates[0])
-
-
-SHARED_DATA = _find_shared_data()
-# test modules read the location at import (for parametrisation) from the environment
-os.environ["SINGLETRACK_SHARED_DATA"] = str(SHARED_DATA)
+REFERENCE_DATA = REPO / "tests" / "data" / "reference"
 
 
 @pytest.fixture(scope="session")
 def shared_data() -> Path:
-    """``../shared/data`` relative to the checkout."""
-    assert SHARED_DATA.is_dir(), f"reference data not found at {SHARED_DATA}"
-    return SHARED_DATA
+    """The repository's copy of the reference data (``tests/data/reference``)."""
+    return REFERENCE_DATA
 
 
 @pytest.fixture(scope="session")

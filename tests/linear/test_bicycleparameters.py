@@ -1,13 +1,12 @@
 """singletrack against the ``bicycleparameters`` package on the same measured-bicycle files.
 
-For every measured bicycle in ../shared/data/bicycleparameters (BicycleParameters project data),
+For every measured bicycle in tests/data/reference/bicycleparameters (BicycleParameters project data),
 eigenvalues over 0-10 m/s agree with ``bicycleparameters``' ``Meijaard2007Model.calc_eigen`` to
 1e-9 (issue 2 acceptance), as do the rider combinations and the state-space matrices.
 """
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import numpy as np
@@ -18,7 +17,7 @@ from singletrack.vehicles import load_vehicle, read_benchmark_txt
 from singletrack.vehicles.library import KNOWN_INCONSISTENCIES, RIDER_COMBINATIONS
 
 SPEEDS = np.linspace(0.0, 10.0, 51)
-BP_DIR = Path(os.environ["SINGLETRACK_SHARED_DATA"]) / "bicycleparameters"
+BP_DIR = Path(__file__).resolve().parents[2] / "tests" / "data" / "reference" / "bicycleparameters"
 #: every *Benchmark.txt except the rider-only Jason* files
 MEASURED_FILES = sorted(
     p.name for p in BP_DIR.glob("*Benchmark.txt") if not p.name.startswith("Jason")

@@ -1,4 +1,4 @@
-"""Instrumented-bicycle trials (seed 000 sections 2.1-2.3 and 2.5; ../shared/specs/
+"""Instrumented-bicycle trials (seed 000 sections 2.1-2.3 and 2.5; docs/
 trial-format.md): the format's validation, the data reduction against synthetic trials whose
 truth is known (an end-to-end, independent check), and the batch behaviour."""
 

@@ -3,9 +3,9 @@
 Sources, as in singletrack.tyres.magic_formula: [P] Pacejka, *Tire and Vehicle Dynamics*, 2nd
 ed. (2006), sec. 11.5 (MF-MC) and sec. 4.3.2 (MF 5.2, whose combined-slip and aligning-moment
 forms MF-MC keeps); [E] Evangelou, PhD thesis, Imperial College (2004), ch. 9 and app. C
-(coefficients ../shared/data/tyres/mf-mc-evangelou-2004.toml); [SEL] Sharp, Evangelou &
+(coefficients tests/data/reference/tyres/mf-mc-evangelou-2004.toml); [SEL] Sharp, Evangelou &
 Limebeer, Multibody Syst. Dyn. 12 (2004) 251-283; [SL] Sharp & Limebeer, Multibody Syst. Dyn. 6
-(2001) 123-142, tyre table of ../shared/data/motorcycles/sharp-limebeer-2001-tourer.toml; [C]
+(2001) 123-142, tyre table of tests/data/reference/motorcycles/sharp-limebeer-2001-tourer.toml; [C]
 singletrack.tyres.contact's axes and signs. The hand-evaluated values are computed here with
 ``math`` from the shared data files, following the equations printed in the module docstring.
 """
@@ -13,7 +13,6 @@ singletrack.tyres.contact's axes and signs. The hand-evaluated values are comput
 from __future__ import annotations
 
 import math
-import os
 import sys
 from pathlib import Path
 
@@ -40,7 +39,7 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover
     import tomli as tomllib
 
-SHARED = Path(os.environ["SINGLETRACK_SHARED_DATA"])
+SHARED = Path(__file__).resolve().parents[2] / "tests" / "data" / "reference"
 
 
 def _shared_sets() -> dict[str, dict[str, float]]:

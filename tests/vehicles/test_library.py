@@ -120,7 +120,7 @@ def test_rider_combinations_validate_without_waivers(name):
 
 
 def test_library_copies_equal_shared_data(bp_dir):
-    """The package ships copies of ../shared/data/bicycleparameters (BSD-3-Clause); they are
+    """The package ships copies of tests/data/reference/bicycleparameters (BSD-3-Clause); they are
     byte-identical to the reference data (BenchmarkBenchmark.txt is built in as benchmark.toml)."""
     shipped = sorted(p.name for p in (LIBRARY / "bicycleparameters").glob("*.txt"))
     assert "LICENSE.txt" in shipped

@@ -1,9 +1,8 @@
-"""Built-in motorcycles lumped from ../shared/data/motorcycles (issue 5, item 1): the library
+"""Built-in motorcycles lumped from tests/data/reference/motorcycles (issue 5, item 1): the library
 files are what the lumping writes, mass and mass centre are those of the raw bodies, the steer
 geometry follows from the files' points, and the parallel-axis lumping preserves inertia."""
 
 import math
-import os
 import sys
 from pathlib import Path
 
@@ -30,7 +29,7 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover
     import tomli as tomllib
 
-SHARED = Path(os.environ["SINGLETRACK_SHARED_DATA"]) / "motorcycles"
+SHARED = Path(__file__).resolve().parents[2] / "tests" / "data" / "reference" / "motorcycles"
 TOURER_RAW = tomllib.loads((SHARED / "sharp-limebeer-2001-tourer.toml").read_text())
 G = 9.81
 

@@ -1,4 +1,4 @@
-"""The instrumented-bicycle trial format, version 1 (``../shared/specs/trial-format.md``).
+"""The instrumented-bicycle trial format, version 1 (docs/trial-format.md).
 
 A trial is ``NAME.csv`` or ``NAME.parquet`` (signals, one row per sample) with ``NAME.toml``
 (metadata) beside it. :func:`read_trial` reads and validates one; :func:`find_trials` pairs

@@ -128,7 +128,7 @@ used, each with the check that supports it (numbers in ``docs/motorcycles.md``):
 
 The built-in library files (``library/sharp-limebeer-tourer.toml``, ``bikesim-big-sports``,
 ``bikesim-touring``, ``bikesim-cruiser``) are written by :func:`regenerate_library` from
-``../shared/data/motorcycles``; the installed package reads only its own copies.
+the source files in ``vehicles/sources``; the installed package reads only its own copies.
 
 Examples
 --------
@@ -346,11 +346,9 @@ def _read_data(path_or_dict: str | os.PathLike[str] | Mapping[str, Any]) -> tupl
 
 
 def default_data_dir() -> Path:
-    """``../shared/data/motorcycles`` of a source checkout (or ``$SINGLETRACK_SHARED_DATA``
-    /motorcycles). Only :func:`regenerate_library` and the tests need it."""
-    env = os.environ.get("SINGLETRACK_SHARED_DATA")
-    base = Path(env) if env else Path(__file__).resolve().parents[4] / "shared" / "data"
-    return base / "motorcycles"
+    """The package's copies of the source data (``vehicles/sources``, provenance in its
+    README.md). Only :func:`regenerate_library` and the tests need them."""
+    return Path(__file__).resolve().parent / "sources"
 
 
 # --------------------------------------------------------------------------------------------
@@ -476,7 +474,7 @@ def sharp_limebeer_lumping(path_or_dict: str | os.PathLike[str] | Mapping[str, A
     Parameters
     ----------
     path_or_dict : path or mapping
-        ``../shared/data/motorcycles/sharp-limebeer-2001-tourer.toml`` or its parsed content.
+        ``vehicles/sources/sharp-limebeer-2001-tourer.toml`` or its parsed content.
 
     Returns
     -------
@@ -560,7 +558,7 @@ def sharp_limebeer_lumping(path_or_dict: str | os.PathLike[str] | Mapping[str, A
         "description": "Sharp & Limebeer (2001) large touring motorcycle with rider, lumped at "
                        "static trim: main frame (with the rider's lower body) as B, rider's upper "
                        "body leaning on its own, simplified Magic Formula tyres",
-        "source": f"../shared/data/motorcycles/{SHARP_LIMEBEER_FILE} (R.S. Sharp & D.J.N. "
+        "source": f"vehicles/sources/{SHARP_LIMEBEER_FILE} (R.S. Sharp & D.J.N. "
                   "Limebeer, Multibody System Dynamics 6 (2001) 123-142; G.D. Wood's 2002 data "
                   "file)",
         "notes": " ".join([
@@ -593,7 +591,7 @@ def sharp_limebeer_lumping(path_or_dict: str | os.PathLike[str] | Mapping[str, A
     header = _header([
         "Sharp & Limebeer (2001) large touring motorcycle with rider, lumped into the",
         "benchmark's four bodies + the rider's upper body (kind = \"cornering\").",
-        f"Source: ../shared/data/motorcycles/{SHARP_LIMEBEER_FILE}",
+        f"Source: vehicles/sources/{SHARP_LIMEBEER_FILE}",
         "(R.S. Sharp & D.J.N. Limebeer, Multibody System Dynamics 6 (2001) 123-142, as given in",
         "G.D. Wood's 2002 MATLAB data file). Interpretation: singletrack.vehicles.motorcycles",
         "and docs/motorcycles.md. Checks: total mass, mass centre and static loads equal those",
@@ -614,7 +612,7 @@ def lump_sharp_limebeer(path_or_dict: str | os.PathLike[str] | Mapping[str, Any]
     Parameters
     ----------
     path_or_dict : path or mapping
-        The tourer data file (``../shared/data/motorcycles/sharp-limebeer-2001-tourer.toml``)
+        The tourer data file (``vehicles/sources/sharp-limebeer-2001-tourer.toml``)
         or its parsed content.
     tyre : str or mapping, optional
         A contact law for both wheels instead of the file's ``"sharp-limebeer"``.
@@ -646,7 +644,7 @@ def bikesim_lumping(path_or_dict: str | os.PathLike[str] | Mapping[str, Any], cl
     Parameters
     ----------
     path_or_dict : path or mapping
-        ``../shared/data/motorcycles/bikesim-style-sport-touring-cruiser.toml`` or its content.
+        ``vehicles/sources/bikesim-style-sport-touring-cruiser.toml`` or its content.
     class_name : {"big_sports", "touring", "cruiser"}
     x_reference : {"front-axle", "rear-axle"}
         Where the sprung mass's and the rider's ``com_offset`` are measured from: rearward from
@@ -766,7 +764,7 @@ def bikesim_lumping(path_or_dict: str | os.PathLike[str] | Mapping[str, Any], cl
         "description": f"BikeSim-style {title} motorcycle with rider (public MATLAB example, "
                        f"unverified), lumped: sprung and rider offsets read {reading}; linear "
                        "tyres at the static loads",
-        "source": f"../shared/data/motorcycles/{BIKESIM_FILE} [{class_name}]",
+        "source": f"vehicles/sources/{BIKESIM_FILE} [{class_name}]",
         "notes": " ".join([
             "Lumped by singletrack.vehicles.motorcycles.lump_bikesim (choices in its docstring "
             f"and docs/motorcycles.md); x_reference = {x_reference!r}.",
@@ -797,7 +795,7 @@ def bikesim_lumping(path_or_dict: str | os.PathLike[str] | Mapping[str, Any], cl
     header = _header([
         f"BikeSim-style {title} motorcycle with rider, lumped into the benchmark's four bodies +",
         "the rider's upper body (kind = \"cornering\").",
-        f"Source: ../shared/data/motorcycles/{BIKESIM_FILE} [{class_name}]",
+        f"Source: vehicles/sources/{BIKESIM_FILE} [{class_name}]",
         "(figures of a public MATLAB example, partly matching Sharp, Evangelou & Limebeer 2004;",
         "unverified). Its reference points are not stated; interpretation (checked in",
         "singletrack.vehicles.motorcycles and docs/motorcycles.md): sprung and rider com_offset",
@@ -819,7 +817,7 @@ def lump_bikesim(path_or_dict: str | os.PathLike[str] | Mapping[str, Any], class
     Parameters
     ----------
     path_or_dict : path or mapping
-        ``../shared/data/motorcycles/bikesim-style-sport-touring-cruiser.toml`` or its content.
+        ``vehicles/sources/bikesim-style-sport-touring-cruiser.toml`` or its content.
     class_name : {"big_sports", "touring", "cruiser"}
     x_reference : {"front-axle", "rear-axle"}
         See :func:`bikesim_lumping`.
