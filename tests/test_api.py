@@ -31,8 +31,11 @@ BICYCLES = sorted(builtin_vehicles("benchmark"))
 def _yellowrev() -> Path:
     """The repository's copy of BicycleParameters' YellowrevBenchmark.txt (tests/data, or the
     package's library copy of the same file)."""
-    copy = REPO / "tests" / "data" / "bicycleparameters" / "YellowrevBenchmark.txt"
-    return copy if copy.exists() else LIBRARY / "YellowrevBenchmark.txt"
+    for folder in ("reference/bicycleparameters", "bicycleparameters"):
+        copy = REPO / "tests" / "data" / folder / "YellowrevBenchmark.txt"
+        if copy.exists():
+            return copy
+    return LIBRARY / "YellowrevBenchmark.txt"
 
 
 # --- one vehicle, every analysis -----------------------------------------------------------------
@@ -80,7 +83,7 @@ def test_trim_takes_every_builtin_bicycle(name):
     """Every built-in bicycle trims, except the two-mass-skate whose wheels have no radius:
     one clear error naming the field."""
     if load_vehicle(name)["rR"] == 0:
-        with pytest.raises(st.ParameterError, match="rR = 0.0: the trim needs wheels"):
+        with pytest.raises(st.ParameterError, match=r"rR = 0\.0: the trim needs wheels"):
             st.trim(name, 3.0, radius=20.0)
         return
     r = st.trim(name, 3.0, radius=20.0)
@@ -88,12 +91,12 @@ def test_trim_takes_every_builtin_bicycle(name):
 
 
 def test_geometry_only_vehicle_steady_yes_linear_no(run_cli):
-    code, out, err = run_cli(["steady", "mtb-instrumented", "--speed", "4", "--radius", "12",
+    code, _, err = run_cli(["steady", "mtb-instrumented", "--speed", "4", "--radius", "12",
                               "--json"])  # fmt: skip
     assert code == 0, err
     for verb in (["eig", "mtb-instrumented"], ["trim", "mtb-instrumented", "--speed", "4",
                                                "--radius", "12"]):  # fmt: skip
-        code, out, err = run_cli(verb)
+        code, _, err = run_cli(verb)
         assert code == 2 and len(err.strip().splitlines()) == 1
         assert "geometry and static wheel loads only" in err
 

@@ -21,14 +21,12 @@ from __future__ import annotations
 import importlib
 from typing import Any
 
-from singletrack.errors import (
-    ConvergenceError,
-    DataFormatError,
-    MeasurementWarning,
-    ParameterError,
-    SingletrackError,
-    UnknownVehicleError,
-)
+from singletrack.errors import ConvergenceError as ConvergenceError
+from singletrack.errors import DataFormatError as DataFormatError
+from singletrack.errors import MeasurementWarning as MeasurementWarning
+from singletrack.errors import ParameterError as ParameterError
+from singletrack.errors import SingletrackError as SingletrackError
+from singletrack.errors import UnknownVehicleError as UnknownVehicleError
 
 __version__ = "0.1.0"
 

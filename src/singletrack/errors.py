@@ -8,8 +8,8 @@ from __future__ import annotations
 
 __all__ = [
     "ConvergenceError",
-    "MeasurementWarning",
     "DataFormatError",
+    "MeasurementWarning",
     "ParameterError",
     "SingletrackError",
     "UnknownVehicleError",

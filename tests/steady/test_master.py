@@ -13,8 +13,7 @@ from singletrack.steady.low_speed import (
 )
 from singletrack.steady.master import f1_zero, kinematic_steer, master_curves
 from singletrack.steady.trim import trim
-from singletrack.vehicles import load_vehicle
-from singletrack.vehicles import CorneringVehicle, load_cornering_vehicle
+from singletrack.vehicles import CorneringVehicle, load_cornering_vehicle, load_vehicle
 
 RADII = [30.0, 40.0, 50.0, 75.0, 100.0]  # seed 004 Figs 7-8
 LATERAL = np.linspace(0.5, 8.0, 16)

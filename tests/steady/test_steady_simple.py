@@ -14,10 +14,9 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from singletrack.results import STATUSES as RESULT_STATUSES
 from singletrack.errors import ParameterError
+from singletrack.results import STATUSES as RESULT_STATUSES
 from singletrack.steady import (
-    STATUSES,
     steady_turn,
     steady_turn_forward,
     steady_turn_from_roll,

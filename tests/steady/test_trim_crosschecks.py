@@ -17,8 +17,13 @@ from singletrack.steady.low_speed import (
     linear_zero_speed_torque_radius as zero_speed_torque_times_radius,
 )
 from singletrack.steady.trim import COMPONENTS, trim
-from singletrack.vehicles import derived_quantities, load_vehicle
-from singletrack.vehicles import BenchmarkParameters, CorneringVehicle, load_cornering_vehicle
+from singletrack.vehicles import (
+    BenchmarkParameters,
+    CorneringVehicle,
+    derived_quantities,
+    load_cornering_vehicle,
+    load_vehicle,
+)
 
 BENCH = load_vehicle("benchmark")
 

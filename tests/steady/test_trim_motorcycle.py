@@ -9,8 +9,7 @@ import pytest
 
 from singletrack.steady.maps import trim_map
 from singletrack.steady.trim import COMPONENTS, trim
-from singletrack.vehicles import derived_quantities
-from singletrack.vehicles import load_cornering_vehicle
+from singletrack.vehicles import derived_quantities, load_cornering_vehicle
 
 SPEEDS = np.linspace(5.0, 30.0, 26)  # seed 003 Figs 5-16: 5-30 m/s
 LATERAL = np.linspace(0.0, 6.0, 13)  # and 0-6 m/s^2

@@ -23,7 +23,6 @@ from hypothesis import strategies as st
 
 from singletrack.errors import ParameterError
 from singletrack.tyres.contact import ContactTyre
-from singletrack.tyres.registry import TYRES, contact_tyre
 from singletrack.tyres.magic_formula import (
     MF_MC_COEFFICIENTS,
     MagicFormulaMC,
@@ -34,6 +33,7 @@ from singletrack.tyres.magic_formula import (
     mf_mc,
     sharp_limebeer,
 )
+from singletrack.tyres.registry import TYRES, contact_tyre
 
 if sys.version_info >= (3, 11):
     import tomllib

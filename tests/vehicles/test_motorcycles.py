@@ -12,8 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from singletrack.errors import SingletrackError
-from singletrack.vehicles import derived_quantities
-from singletrack.vehicles import load_cornering_vehicle
+from singletrack.vehicles import derived_quantities, load_cornering_vehicle
 from singletrack.vehicles.motorcycles import (
     LIBRARY_FILES,
     Body,

@@ -741,7 +741,8 @@ def steady_turn_from_roll(
     Examples
     --------
     >>> import numpy as np
-    >>> r = steady_turn_from_roll("mtb-instrumented", 5.0, 12.19, np.radians(-10.0))  # a left turn: roll < 0 (ISO)
+    >>> # a left turn: roll < 0 (ISO)
+    >>> r = steady_turn_from_roll("mtb-instrumented", 5.0, 12.19, np.radians(-10.0))
     >>> round(float(np.degrees(r.rider_lean)), 4), round(float(np.degrees(r.steer)), 4)
     (-1.8081, 5.0712)
     """

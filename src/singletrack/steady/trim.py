@@ -52,8 +52,8 @@ from typing import Any, Literal
 import numpy as np
 
 from singletrack.errors import ParameterError
-from singletrack.vehicles.description import CorneringVehicle
 from singletrack.vehicles.derived import derived_quantities
+from singletrack.vehicles.description import CorneringVehicle
 
 __all__ = ["COMPONENTS", "TrimResult", "trim"]
 

@@ -30,8 +30,8 @@ from collections.abc import Callable
 from typing import Any
 
 from singletrack.errors import ParameterError
-from singletrack.tyres.base import TyreModel
 from singletrack.tyres import magic_formula as mf
+from singletrack.tyres.base import TyreModel
 from singletrack.tyres.contact import ContactTyre, LateralLawContact, LinearContact, NoSlipContact
 from singletrack.tyres.laws import Idealized, Linear
 

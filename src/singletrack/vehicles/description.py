@@ -159,7 +159,7 @@ class Vehicle:
         for field, radius in (("rear_crown_radius", "rR"), ("front_crown_radius", "rF")):
             rho = getattr(self, field)
             r = self.bicycle[radius] if self.bicycle is not None else np.inf
-            if not (np.isfinite(rho) and 0 <= rho and (rho < r or rho == 0)):
+            if not (np.isfinite(rho) and rho >= 0 and (rho < r or rho == 0)):
                 raise ParameterError(f"{src}: tyres.{field} = {rho!r}: expected 0 <= crown "
                                      f"radius < wheel radius {radius} = {r}")  # fmt: skip
         if self.upper_body is not None:
@@ -191,7 +191,8 @@ class Vehicle:
         unknown = sorted(set(changes) - {f.name for f in dataclasses.fields(self)})
         if unknown:
             raise ParameterError(f"{self.name}: unknown field(s) or parameter(s) {unknown}: "
-                                 f"expected vehicle fields or {', '.join(BENCHMARK_PARAMETER_NAMES)}")  # fmt: skip
+                                 "expected vehicle fields or benchmark parameters "
+                                 f"({', '.join(BENCHMARK_PARAMETER_NAMES)})")  # fmt: skip
         if params:
             bicycle = self._require_bodies("changing benchmark parameters").replace(**params)
             changes["bicycle"] = bicycle

@@ -159,7 +159,6 @@ from singletrack.vehicles.description import (
     CorneringVehicle,
     UpperBody,
 )
-from singletrack.vehicles.derived import derived_quantities
 from singletrack.vehicles.parameters import BENCHMARK_PARAMETER_NAMES, BenchmarkParameters
 
 if sys.version_info >= (3, 11):

@@ -70,8 +70,7 @@ def independent_checks(base: xr.Dataset) -> list[list[str]]:
     from singletrack.balance.assumptions import apply_assumptions
     from singletrack.linear import benchmark_matrices
     from singletrack.steady.low_speed import karanam_chatterjee_eq13, linear_zero_speed_torque_radius
-    from singletrack.vehicles import load_vehicle
-    from singletrack.vehicles import CorneringVehicle, load_cornering_vehicle
+    from singletrack.vehicles import CorneringVehicle, load_cornering_vehicle, load_vehicle
 
     rows = []
     bench = load_vehicle("benchmark")
