@@ -32,12 +32,6 @@ def inv2(M: np.ndarray) -> np.ndarray:
     return out
 
 
-def speed_grid(mats: BenchmarkMatrices, speeds: Any) -> np.ndarray:
-    """Speeds shaped to broadcast as ``param_shape + speed_shape`` (outer product)."""
-    v = np.asarray(speeds, float)
-    return v.reshape((1,) * len(mats.shape) + v.shape)
-
-
 def expand(mats: BenchmarkMatrices, speed_ndim: int) -> BenchmarkMatrices:
     """Matrices with singleton speed axes inserted after the parameter axes."""
     idx = (Ellipsis,) + (None,) * speed_ndim + (slice(None), slice(None))

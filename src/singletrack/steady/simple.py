@@ -66,6 +66,11 @@ from singletrack.errors import ParameterError
 from singletrack.results import jsonable, unit_key
 from singletrack.tyres.base import TyreModel
 from singletrack.tyres.named import tyre_pair
+from singletrack.vehicles.geometry import (
+    front_camber_sine,
+    ground_steer_angle,
+    ground_steer_denominator,
+)
 from singletrack.vehicles.library import load_steady_vehicle
 from singletrack.vehicles.static_loads import SteadyVehicle
 
@@ -322,15 +327,15 @@ def _flag_tyre(st: _Status, wheel: str, sol: Any) -> None:
 
 
 def _front_camber_sine(phi: np.ndarray, delta: np.ndarray, eps: float) -> np.ndarray:
-    """``sin(gamma_f)`` of Eq. 9."""
-    return np.sin(phi) + delta * np.cos(phi) * np.sin(eps)
+    """``sin(gamma_f)`` of Eq. 9 (:func:`~singletrack.vehicles.geometry.front_camber_sine`)."""
+    return front_camber_sine(delta, phi, eps)
 
 
 def _ground_steer(phi: np.ndarray, delta: np.ndarray, eps: float) -> tuple[np.ndarray, np.ndarray]:
-    """Eq. 14 and its denominator (which must stay positive)."""
-    den = np.cos(phi) - delta * np.sin(phi) * np.sin(eps)
+    """Eq. 14 (:func:`~singletrack.vehicles.geometry.ground_steer_angle`) and its denominator
+    (which must stay positive)."""
     with np.errstate(divide="ignore", invalid="ignore"):
-        return delta * np.cos(eps) / den, den
+        return ground_steer_angle(delta, phi, eps), ground_steer_denominator(delta, phi, eps)
 
 
 def _steer_torque(t_c: float, fyf: np.ndarray, fzf: np.ndarray, gamma_f: np.ndarray) -> np.ndarray:

@@ -181,30 +181,6 @@ def _bodies(vehicle: CorneringVehicle) -> list[_Body]:
 # configuration and kinematics
 
 
-@dataclasses.dataclass
-class _State:
-    """Everything the residual needs at one configuration (arrays over operating points)."""
-
-    roll: np.ndarray
-    steer: np.ndarray
-    pitch: np.ndarray
-    sideslip: np.ndarray
-    yaw_rate: np.ndarray
-    RB: np.ndarray
-    RH: np.ndarray
-    CR: np.ndarray
-    origin_b: np.ndarray
-    A_world: np.ndarray
-    s_world: np.ndarray
-    contact: dict[str, np.ndarray]
-    centre: dict[str, np.ndarray]
-    axis: dict[str, np.ndarray]
-    heading: dict[str, np.ndarray]
-    lateral: dict[str, np.ndarray]
-    camber: dict[str, np.ndarray]
-    radius: dict[str, np.ndarray]
-
-
 class _Model:
     """The vehicle prepared for vectorised evaluation."""
 

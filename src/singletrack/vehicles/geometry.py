@@ -57,7 +57,9 @@ from singletrack.errors import ParameterError
 __all__ = [
     "fork_offset_from_trail",
     "front_camber",
+    "front_camber_sine",
     "ground_steer_angle",
+    "ground_steer_denominator",
     "head_angle_from_steer_axis_tilt",
     "mechanical_trail",
     "steer_axis_tilt_from_head_angle",
@@ -185,6 +187,21 @@ def trail_from_mechanical_trail(mechanical_trail: Any, steer_axis_tilt: Any) -> 
     return _arr(mechanical_trail, "mechanical_trail") / np.cos(_tilt(steer_axis_tilt))
 
 
+def front_camber_sine(steer: Any, roll: Any, steer_axis_tilt: Any, exact: bool = False) -> np.ndarray:
+    """``sin(gamma_f)`` of :func:`front_camber`, unchecked (a model flags ``|sin| > 1`` per point).
+
+    Examples
+    --------
+    >>> round(float(front_camber_sine(0.0, 0.5, 0.3)), 12) == round(float(np.sin(0.5)), 12)
+    True
+    """
+    d, p = _arr(steer, "steer"), _arr(roll, "roll")
+    eps = _tilt(steer_axis_tilt)
+    if exact:
+        return np.cos(d) * np.sin(p) + np.sin(d) * np.sin(eps) * np.cos(p)
+    return np.sin(p) + d * np.cos(p) * np.sin(eps)
+
+
 def front_camber(steer: Any, roll: Any, steer_axis_tilt: Any, exact: bool = False) -> np.ndarray:
     """Front-wheel camber angle ``gamma_f`` (seed 000 Eq. 9, or its exact form).
 
@@ -207,12 +224,7 @@ def front_camber(steer: Any, roll: Any, steer_axis_tilt: Any, exact: bool = Fals
     >>> np.round(np.degrees(g), 4)
     array([21.4708, 22.7834])
     """
-    d, p = _arr(steer, "steer"), _arr(roll, "roll")
-    eps = _tilt(steer_axis_tilt)
-    if exact:
-        s = np.cos(d) * np.sin(p) + np.sin(d) * np.sin(eps) * np.cos(p)
-    else:
-        s = np.sin(p) + d * np.cos(p) * np.sin(eps)
+    s = front_camber_sine(steer, roll, steer_axis_tilt, exact)
     bad = ~(np.abs(s) <= 1)
     if np.any(bad):
         idx = tuple(int(i) for i in np.argwhere(bad)[0]) if bad.ndim else ()
@@ -221,6 +233,18 @@ def front_camber(steer: Any, roll: Any, steer_axis_tilt: Any, exact: bool = Fals
             "(steer and roll give no real wheel attitude)"
         )
     return np.arcsin(s)
+
+
+def ground_steer_denominator(steer: Any, roll: Any, steer_axis_tilt: Any) -> np.ndarray:
+    """``cos(phi) - delta sin(phi) sin(eps)``, the denominator of Eq. 14 (it must stay positive).
+
+    Examples
+    --------
+    >>> float(ground_steer_denominator(0.1, 0.0, 0.3))
+    1.0
+    """
+    d, p = _arr(steer, "steer"), _arr(roll, "roll")
+    return np.cos(p) - d * np.sin(p) * np.sin(_tilt(steer_axis_tilt))
 
 
 def ground_steer_angle(
@@ -250,7 +274,7 @@ def ground_steer_angle(
         return np.arctan2(
             np.sin(d) * np.cos(eps), np.cos(d) * np.cos(p) - np.sin(d) * np.sin(eps) * np.sin(p)
         )
-    return d * np.cos(eps) / (np.cos(p) - d * np.sin(p) * np.sin(eps))
+    return d * np.cos(eps) / ground_steer_denominator(d, p, eps)
 
 
 def steer_from_ground_steer(
