@@ -95,7 +95,7 @@ def handling_ratios(
     >>> ds = handling_ratios("mtb-instrumented", [3.0, 6.0])
     >>> dict(ds.sizes)
     {'tyre': 1, 'radius': 1, 'rider_lean': 3, 'speed': 2}
-    >>> t = ds.torque_per_lateral_acceleration.sel(tyre="idealized", radius=12.0)
+    >>> t = ds.torque_per_lateral_acceleration.sel(tyre="no-slip", radius=12.0)
     >>> np.round(t.values, 4)  # rows: phi_y = -3, 0, +3 deg
     array([[ 0.4731,  0.128 ],
            [-0.5561, -0.1386],
