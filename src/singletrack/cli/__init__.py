@@ -57,6 +57,9 @@ def main(argv: list[str] | None = None) -> int:
         else:
             sys.stderr.write(f"singletrack: warning: {category.__name__}: {message}\n")
 
+    from singletrack.vehicles.library import STRICT
+
+    token = STRICT.set(False)  # --strict (the app's callback) holds for this call only
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("default", MeasurementWarning)
@@ -76,6 +79,8 @@ def main(argv: list[str] | None = None) -> int:
             return exc.code or 0
         sys.stderr.write(f"singletrack: {exc.code}\n")
         return 1
+    finally:
+        STRICT.reset(token)
     return result if isinstance(result, int) else 0
 
 
