@@ -72,6 +72,9 @@ _LAZY: dict[str, str] = {
     "balance_analysis": "singletrack.balance.controllability",
     "BalanceAnalysis": "singletrack.balance.controllability",
     "apply_assumptions": "singletrack.balance.assumptions",
+    "assumption_table": "singletrack.balance.assumptions",
+    "ride": "singletrack.balance.riding",
+    "lqr_rider": "singletrack.balance.riding",
     # steady turning: the simple model (Cain & Perkins 2012), the trim, maps, master curves
     "SteadyTurn": "singletrack.steady.simple",
     "steady_turn": "singletrack.steady.simple",
@@ -83,6 +86,8 @@ _LAZY: dict[str, str] = {
     "trim_map": "singletrack.steady.maps",
     "master_curves": "singletrack.steady.master",
     "f1_zero": "singletrack.steady.master",
+    "linear_zero_speed_torque_radius": "singletrack.steady.low_speed",
+    "karanam_chatterjee_eq13": "singletrack.steady.low_speed",
     # instrumented trials (Cain & Perkins 2012)
     "read_trial": "singletrack.trials.format",
     "reduce_trial": "singletrack.trials.reduce",
