@@ -212,6 +212,7 @@ def unstable_counts(q: QuarticCoefficients, speeds: Any, block: int = 16384) -> 
     out = np.empty((n, m), np.int8)
     u = vf * vf
     rows = max(1, block // max(m, 1))
+    flagged: list[tuple[np.ndarray, np.ndarray]] = []
     with np.errstate(invalid="ignore", over="ignore"):
         for i in range(0, n, rows):  # blocks of designs, each a whole-array step
             e4, e3, e20, e22, e11, e13, e00, e02, e04 = E[:, i : i + rows, None]
@@ -242,10 +243,17 @@ def unstable_counts(q: QuarticCoefficients, speeds: Any, block: int = 16384) -> 
             c += (n3 ^ n4).view(np.int8)
             zero = (a3 == 0) | (h2 == 0) | (h3 == 0) | (a0 == 0) | (e4 == 0)
             if zero.any():
-                idx = np.nonzero(zero)
-                a4b = np.broadcast_to(e4, a3.shape)
-                c[idx] = _count_from_roots(a4b[idx], a3[idx], a2[idx], a1[idx], a0[idx])
+                r, k = np.nonzero(zero)
+                flagged.append((r + i, k))
             out[i : i + rows] = c
+    if flagged:  # exact zeros in the first column (v = 0, or exactly on a boundary)
+        r = np.concatenate([f[0] for f in flagged])
+        k = np.concatenate([f[1] for f in flagged])
+        e4, e3, e20, e22, e11, e13, e00, e02, e04 = E[:, r]
+        x = vf[k]
+        uu = x * x
+        out[r, k] = _count_from_roots(e4, e3 * x, e20 + e22 * uu, (e11 + e13 * uu) * x,
+                                      e00 + (e02 + e04 * uu) * uu)
     return out.reshape(*q.shape, *v.shape)
 
 

@@ -48,7 +48,7 @@ __all__ = ["OUTPUT_SUFFIXES", "SweepResult", "check_output_path", "run_sweep"]
 OUTPUT_SUFFIXES = (".nc", ".zarr")
 STATUS = ("ok", "infeasible", "failed", "not-converged")
 #: Rough cost of one design x operating point (s), to size chunks to ~0.3 s.
-_COST = {"linear": 2e-7, "linear+eig": 1.5e-6, "balance": 1e-7, "trim": 4e-3}
+_COST = {"linear": 4e-7, "linear+eig": 1.5e-6, "balance": 1e-7, "trim": 4e-3}
 _TARGET_TASK_S = 0.3
 
 
@@ -111,6 +111,14 @@ def check_output_path(out: str | os.PathLike[str]) -> Path:
         raise ParameterError(f"--out {path}: folder {probe} is not writable")
     if path.exists() and path.is_dir() and path.suffix.lower() == ".nc":
         raise ParameterError(f"--out {path}: is a folder, expected a NetCDF file name")
+    if path.suffix.lower() == ".zarr":
+        try:
+            import zarr  # noqa: F401
+        except ImportError:
+            raise ParameterError(
+                f"--out {path}: writing Zarr needs the zarr package: pip install zarr "
+                "(or singletrack's 'sweep' extra), or write .nc instead"
+            ) from None
     return path
 
 
