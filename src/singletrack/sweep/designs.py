@@ -274,9 +274,11 @@ def physical_designs(
     """``(ok, reason)`` per design by the vehicle checks of
     :func:`~singletrack.vehicles.parameters.validate_parameters`.
 
-    The check runs on whole arrays; where it fails, the designs are bisected, so the cost is a
-    few whole-array checks plus one per infeasible design (which names its first failed
-    check).
+    The common checks (finite values, positive masses and radii, the steer-axis tilt, each
+    body's inertia positive definite and within the triangle inequality) are first applied
+    element-wise with one reason per rule; the library's own ``validate_parameters`` then checks
+    the rest as whole arrays and, where it still fails, the designs are bisected so that each
+    one it rejects gets its own message.
 
     Examples
     --------
@@ -284,14 +286,14 @@ def physical_designs(
     >>> p = {k: np.full(3, v) for k, v in load_vehicle("benchmark").values.items()}
     >>> p["mB"][1] = -1.0
     >>> ok, why = physical_designs(p)
-    >>> ok.tolist(), why[1].split(":")[1].strip()
-    ([True, False, True], "field 'mB' = -1 is invalid")
+    >>> ok.tolist(), str(why[1])
+    ([True, False, True], 'mB = -1 kg: expected a positive value')
     """
     arrays = np.broadcast_arrays(*(np.atleast_1d(np.asarray(v, float)) for v in params.values()))
     params = dict(zip(params, arrays, strict=True))
     n = len(arrays[0])
-    ok = np.ones(n, bool)
-    reason = np.full(n, "", dtype=object)
+    reason = _element_rules(params, waived)
+    ok = reason == ""
 
     def check(idx: np.ndarray) -> None:
         if idx.size == 0:
@@ -308,5 +310,46 @@ def physical_designs(
             check(idx[:half])
             check(idx[half:])
 
-    check(np.arange(n))
-    return ok, reason
+    check(np.nonzero(ok)[0])
+    return ok, reason[:n]
+
+
+def _element_rules(p: dict[str, np.ndarray], waived: tuple[str, ...]) -> np.ndarray:
+    """The common rules of ``validate_parameters``, element-wise, first failure's reason."""
+    n = len(p["w"])
+    reason = np.full(n, "", dtype=object)
+
+    def rule(bad: np.ndarray, key: str, text: str) -> None:
+        new = bad & (reason == "")
+        if new.any():
+            unit = PARAMETER_UNITS.get(key, "")
+            reason[new] = [f"{key} = {x:.6g} {unit}: {text}" for x in p[key][new]]
+
+    for key in BENCHMARK_PARAMETER_NAMES:
+        rule(~np.isfinite(p[key]), key, "expected a finite number")
+    if "point_bodies" in waived:
+        return reason  # the special point-mass sets: leave every other rule to validate
+    for key in ("w", "g", "rR", "rF", "mR", "mB", "mH", "mF"):
+        rule(~(p[key] > 0), key, "expected a positive value")
+    rule(~(np.abs(p["lam"]) < np.pi / 2), "lam", "expected a steer axis tilt in (-pi/2, pi/2)")
+    triangle = "triangle_inequality" not in waived
+    for ixx, iyy in (("IRxx", "IRyy"), ("IFxx", "IFyy")):
+        rule(~(p[ixx] > 0), ixx, "expected a positive wheel moment of inertia")
+        rule(~(p[iyy] > 0), iyy, "expected a positive wheel moment of inertia")
+        if triangle:
+            rule(~(p[iyy] <= 2 * p[ixx] * (1 + 1e-9)), iyy,
+                 f"expected {iyy} <= 2*{ixx} (triangle inequality of an axisymmetric wheel)")
+    for b in ("B", "H"):
+        Ixx, Iyy, Izz, Ixz = (p[f"I{b}{a}"] for a in ("xx", "yy", "zz", "xz"))
+        for a, val in (("xx", Ixx), ("yy", Iyy), ("zz", Izz)):
+            rule(~(val > 0), f"I{b}{a}", "expected a positive moment of inertia")
+        rule(~(Ixx * Izz - Ixz**2 > 0), f"I{b}xz",
+             f"expected |I{b}xz| < sqrt(I{b}xx*I{b}zz) (positive definite inertia)")
+        if triangle:
+            mean = 0.5 * (Ixx + Izz)
+            rad = np.sqrt(0.25 * (Ixx - Izz) ** 2 + Ixz**2)
+            I1, I3 = mean + rad, mean - rad
+            tol = 1e-9 * (I1 + Iyy)
+            rule(~((Iyy <= I1 + I3 + tol) & (Iyy + I3 + tol >= I1)), f"I{b}yy",
+                 "expected principal moments that obey the triangle inequality")
+    return reason
