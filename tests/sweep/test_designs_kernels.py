@@ -143,3 +143,29 @@ def test_trim_kernel_matches_trim():
     assert set(out["point_status"][1][:, 0].ravel()) == {"infeasible"}  # backwards
     assert "positive" in out["point_reason"][1][0, 0, 0]
     assert set(out["point_status"][1][:, 1:].ravel()) == {"ok"}
+
+
+def test_backward_ranges_mirror_forward_ranges():
+    """Negating the odd-in-v coefficients (e3, e11, e13) gives the quartic at -v: the backward
+    ranges of the mirrored designs must be the forward ranges of the originals (this exercises
+    the backward branch, which designs near the benchmark never reach)."""
+    import dataclasses
+
+    from singletrack import benchmark_matrices
+    from singletrack.linear.routh_hurwitz import boundary_speeds, quartic_coefficients
+    from singletrack.sweep.kernels import _stable_ranges
+
+    p = random_designs(200, seed=13)
+    q = quartic_coefficients(benchmark_matrices(BIKE, **p))
+    mq = dataclasses.replace(q, e3=-q.e3, e11=-q.e11, e13=-q.e13)
+    cap, hopf, _ = boundary_speeds(q)
+    fwd = _stable_ranges(q, cap, hopf, -10.0, 10.0)
+    cap2, hopf2, _ = boundary_speeds(mq)
+    np.testing.assert_allclose(cap2, cap, rtol=1e-12)
+    bwd = _stable_ranges(mq, cap2, hopf2, -10.0, 10.0)
+    has = np.isfinite(fwd["forward_stable_min_speed_mps"][1])
+    assert has.sum() > 50
+    for a, b in (("forward_stable_min_speed_mps", "backward_stable_min_speed_mps"),
+                 ("forward_stable_max_speed_mps", "backward_stable_max_speed_mps"),
+                 ("forward_stable_extent_mps", "backward_stable_extent_mps")):
+        np.testing.assert_allclose(bwd[b][1], fwd[a][1], rtol=1e-12, equal_nan=True)

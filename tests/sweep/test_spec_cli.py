@@ -53,7 +53,7 @@ def test_spec_errors_name_file_and_key(tmp_path, text, key, run_cli):
         read_spec(path)
     msg = str(info.value)
     assert str(path) in msg and key in msg, msg
-    code, out, err = run_cli(["sweep", path])
+    code, _out, err = run_cli(["sweep", path])
     assert code == 2 and err.count("\n") == 1 and str(path) in err and "Traceback" not in err
 
 
