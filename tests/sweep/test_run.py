@@ -110,3 +110,20 @@ def test_infeasible_designs_do_not_stop_the_sweep():
     assert "above the ground" in str(ds["reason"].values[1])
     assert np.isnan(ds["weave_speed_mps"].values[1:]).all()
     assert ds["unstable_count"].values[1:].tolist() == [[-2], [-2]]
+
+
+def test_trim_sweep_to_netcdf(tmp_path):
+    spec = spec_from_dict({"vehicle": "benchmark", "analysis": "trim", "speeds": [-2.0, 5.0],
+                           "grid": {"c": [0.06, 0.08]},
+                           "trim": {"lateral_accelerations_mps2": [1.25, 2.5]}})
+    r = run_sweep(spec, tmp_path / "t.nc")
+    ds = r.dataset
+    assert ds["steer_torque_Nm"].dims == ("c", "speed_mps", "lateral_acceleration_mps2")
+    assert ds["steer_torque_Nm"].attrs["units"] == "N m"
+    assert set(ds["point_status"].sel(speed_mps=-2.0).values.ravel()) == {"infeasible"}
+    assert set(ds["point_status"].sel(speed_mps=5.0).values.ravel()) == {"ok"}
+    # the benchmark at 5 m/s on R = 20 m (a_y = 1.25): the trim's own doctest value, -0.1058 N m
+    t = float(ds["steer_torque_Nm"].sel(c=0.08, speed_mps=5.0, lateral_acceleration_mps2=1.25))
+    assert round(t, 4) == -0.1058
+    back = xr.load_dataset(tmp_path / "t.nc")
+    assert back["point_status"].values.tolist() == ds["point_status"].values.tolist()
