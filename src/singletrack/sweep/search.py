@@ -126,7 +126,7 @@ def backward_stability_search(
     seed: int = 1,
     max_speed_mps: float = 10.0,
     n_speeds: int = 201,
-    refine: int = 3,
+    refine: int = 5,
     workers: int | None = None,
 ) -> BackwardSearch:
     """Search the box for designs self-stable at backward speeds up to ``max_speed_mps``.
@@ -165,15 +165,30 @@ def backward_stability_search(
     counts = ds["unstable_count"].values
     fewest = np.where(counts >= 0, counts, 9).min(-1)
     fewest = np.where(feasible, fewest, 9)
-    order = np.argsort(fewest, kind="stable")[: min(512, n)]
-    mr, _ = _max_real(base, {k: c[order] for k, c in cols.items()}, speeds)
-    f = np.nanmin(mr, -1)
+    # rank every feasible design by f on every 4th speed (eigenvalues: the quartic's roots);
+    # the local search uses the same coarse speeds, the results all of them
+    coarse = speeds[::4]
+    order = np.nonzero(fewest < 9)[0]
+    f = np.concatenate([np.nanmin(_max_real(base, {k: c[order[i:i + 8192]] for k, c in cols.items()},
+                                            coarse)[0], -1) for i in range(0, order.size, 8192)])
     rank = order[np.argsort(f)]
+    lo = np.array([box[k][0] for k in box])
+    width = np.array([box[k][1] - box[k][0] for k in box])
+    starts: list[np.ndarray] = []
+    for i in rank:  # the best few, at least 10 % of the box apart (normalised distance)
+        z = (np.array([cols[k][i] for k in box]) - lo) / width
+        if all(np.linalg.norm(z - s0) > 0.1 * np.sqrt(len(box)) for s0 in starts):
+            starts.append(z)
+        if len(starts) >= max(refine, 1):
+            break
     closest = []
-    for i in rank[: max(refine, 1)]:
-        start = {k: float(c[i]) for k, c in cols.items()}
-        x = _zoom(base, box, start, speeds, seed + len(closest)) if refine else start
-        closest.append(_evaluate(base, x, speeds))
+    for j, z in enumerate(starts):
+        start = {k: float(lo[m] + width[m] * z[m]) for m, k in enumerate(box)}
+        x = _zoom(base, box, start, coarse, seed + j) if refine else start
+        d = _evaluate(base, x, speeds)
+        d["at_box_edge"] = [k for m, k in enumerate(box)
+                            if min(x[k] - box[k][0], box[k][1] - x[k]) <= 0.01 * width[m]]
+        closest.append(d)
     closest.sort(key=lambda d: d["min_max_real_eigenvalue_per_s"])
     bench, _ = _max_real(base, {k: np.array([base[k]]) for k in ("w",)}, speeds)
     return BackwardSearch(vehicle=base.name, box=box, speed_range_mps=(0.0, max_speed_mps),
@@ -190,10 +205,11 @@ def _evaluate(base: BenchmarkParameters, x: dict[str, float], speeds: np.ndarray
 
 
 def _zoom(base: BenchmarkParameters, box: dict[str, tuple[float, float]], x0: dict[str, float],
-          speeds: np.ndarray, seed: int, rounds: int = 8, n: int = 512) -> dict[str, float]:
+          speeds: np.ndarray, seed: int, rounds: int = 12, n: int = 256,
+          shrink: float = 0.7) -> dict[str, float]:
     """Local refinement by shrinking boxes: each round samples ``n`` designs (Sobol) in a box
-    around the best so far, half as wide as the last (clipped to the search box), and keeps the
-    best. Vectorised over each round's designs."""
+    around the best so far, ``shrink`` times as wide as the last (clipped to the search box),
+    and keeps the best. Vectorised over each round's designs."""
     from scipy.stats import qmc
 
     keys = list(box)
@@ -212,5 +228,5 @@ def _zoom(base: BenchmarkParameters, box: dict[str, tuple[float, float]], x0: di
         if np.isfinite(f).any() and np.nanmin(f) < fbest:
             j = int(np.nanargmin(f))
             best, fbest = x[j], float(f[j])
-        half = 0.5 * half
+        half = shrink * half
     return {k: float(best[i]) for i, k in enumerate(keys)}

@@ -50,17 +50,22 @@ def sweep_section(n: int = 16384) -> Section:
         curves["first self-stable design"] = design_eigenvalues("benchmark", best, speeds).real[:, 0]
     else:
         c = r.closest[0]
+        edges = ", ".join(_LABELS.get(k, k) for k in c["at_box_edge"])
         items.append(Text(
             "<p><b>None of the designs in the box is self-stable backwards at any speed up to "
             f"{r.speed_range_mps[1]:g} m/s</b> (the backward ranges come from the exact "
             "boundary speeds, not a speed grid). How close the best comes: minimising "
             "min<sub>v</sub> max Re(&lambda;) over the sample and then locally (shrinking Sobol "
             f"boxes) leaves at best {c['min_max_real_eigenvalue_per_s']:.3f} 1/s at "
-            f"{c['at_backward_speed_mps']:.2f} m/s backwards (a disturbance still grows by e in "
+            f"{c['at_backward_speed_mps']:.2f} m/s backwards (a disturbance still grows by a factor e in "
             f"{1 / c['min_max_real_eigenvalue_per_s']:.2f} s), against "
-            f"{r.benchmark_min_max_real_per_s:.3f} 1/s for the benchmark itself. The closest "
-            f"designs found have head angles of {min(d['head_angle_deg'] for d in r.closest):.1f}"
-            f"-{max(d['head_angle_deg'] for d in r.closest):.1f} deg (benchmark: 72 deg).</p>"))  # fmt: skip
+            f"{r.benchmark_min_max_real_per_s:.3f} 1/s for the benchmark itself."
+            + (f" That design lies on the edge of the box in {edges}: "
+               "the search is bounded by the box there, not by a minimum inside it, so designs "
+               "further out may come closer (or be stable)." if c["at_box_edge"] else
+               " It lies inside the box (a local minimum).")
+            + " This is a search, not a proof: no sampled or refined design is self-stable "
+            "backwards, but the box is continuous.</p>"))  # fmt: skip
         rows = [[*(f"{d[k]:.4g}" for k in r.box), f"{d['min_max_real_eigenvalue_per_s']:.4f}",
                  f"{d['at_backward_speed_mps']:.2f}"] for d in r.closest]  # fmt: skip
         items.append(Table([*(_LABELS.get(k, k) for k in r.box), "min max Re (1/s)",
