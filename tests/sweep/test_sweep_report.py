@@ -14,7 +14,7 @@ def test_section_states_what_the_search_found():
     if r.found:
         assert f"{len(r.stable)} designs are self-stable backwards" in text
     else:
-        assert "None of the designs in the box is self-stable backwards" in text
+        assert f"None of the {r.n_designs} sampled designs is self-stable backwards" in text
         assert f"{r.closest[0]['min_max_real_eigenvalue_per_s']:.3f} 1/s" in text
         assert f"{r.benchmark_min_max_real_per_s:.3f} 1/s for the benchmark" in text
     assert any(i.kind == "figure" for i in s.items)

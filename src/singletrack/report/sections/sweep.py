@@ -52,7 +52,8 @@ def sweep_section(n: int = 16384) -> Section:
         c = r.closest[0]
         edges = ", ".join(_LABELS.get(k, k) for k in c["at_box_edge"])
         items.append(Text(
-            "<p><b>None of the designs in the box is self-stable backwards at any speed up to "
+            f"<p><b>None of the {r.n_designs} sampled designs is self-stable backwards at any "
+            "speed up to "
             f"{r.speed_range_mps[1]:g} m/s</b> (the backward ranges come from the exact "
             "boundary speeds, not a speed grid). How close the best comes: minimising "
             "min<sub>v</sub> max Re(&lambda;) over the sample and then locally (shrinking Sobol "
