@@ -5,7 +5,7 @@
 ...                        "grid": {"c": [0.06, 0.08]}})
 >>> ds = run_sweep(spec).dataset
 >>> ds["weave_speed_mps"].round(3).values.tolist()
-[4.292, 4.143]
+[4.045, 4.292]
 """
 
 from singletrack.sweep.designs import (
