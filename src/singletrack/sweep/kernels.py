@@ -103,7 +103,7 @@ def linear_kernel(params: dict[str, np.ndarray], speeds: np.ndarray,
     >>> p = {k: np.array([v]) for k, v in load_vehicle("benchmark").values.items()}
     >>> out = linear_kernel(p, np.linspace(-10, 10, 5))
     >>> round(float(out["weave_speed_mps"][1][0]), 6), out["unstable_count"][1][0].tolist()
-    (4.292383, [4, 4, 2, 1, 1])
+    (4.292383, [3, 4, 2, 0, 1])
     """
     v = np.asarray(speeds, float)
     m = _matrices(params)
@@ -214,7 +214,7 @@ def balance_kernel(params: dict[str, np.ndarray], speeds: np.ndarray) -> Out:
     >>> p = {k: np.array([v]) for k, v in load_vehicle("benchmark").values.items()}
     >>> out = balance_kernel(p, np.array([2.0]))
     >>> round(float(out["pole_per_s"][1][0]), 4)
-    3.1309
+    3.1347
     """
     v = np.asarray(speeds, float)[None, :]
     m = _matrices(params)

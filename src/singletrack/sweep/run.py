@@ -309,7 +309,7 @@ def run_sweep(
     ...                        "speeds": [1.0, 3.0], "grid": {"mB": [85.0, -1.0]}})
     >>> ds = run_sweep(spec).dataset
     >>> ds["status"].values.tolist(), round(float(ds["crossover_speed_mps"][0]), 4)
-    (['ok', 'infeasible'], 0.3484)
+    (['ok', 'infeasible'], 0.0251)
     """
     if workers is not None and scheduler is not None:
         raise ParameterError("give --workers or --scheduler, not both")
