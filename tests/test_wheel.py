@@ -22,13 +22,14 @@ REPO = Path(__file__).resolve().parents[1]
 
 pytestmark = pytest.mark.slow
 
-#: Run inside the fresh environment: every built-in through ``show`` and ``eig``, a motorcycle
+#: Run inside the fresh environment: every built-in through ``show`` and ``eig`` (``steady`` for
+#: one known by geometry and static loads only), a motorcycle
 #: through ``trim`` and ``map``; prints one JSON line per command with its exit status.
 _DRIVER = r"""
 import contextlib, io, json, sys
 import singletrack
 from singletrack.cli import main
-from singletrack.vehicles import builtin_vehicles
+from singletrack.vehicles import builtin_vehicles, load_vehicle
 
 def run(argv):
     out, err = io.StringIO(), io.StringIO()
@@ -42,7 +43,10 @@ def run(argv):
 print(json.dumps({"package": singletrack.__file__}))
 for name in builtin_vehicles():
     run(["show", name, "--json"])
-    run(["eig", name, "--speeds", "1:9:3", "--json"])
+    if load_vehicle(name).has_bodies:  # the linear model needs masses and inertias
+        run(["eig", name, "--speeds", "1:9:3", "--json"])
+    else:  # geometry and static loads only: the simple steady model
+        run(["steady", name, "--speed", "4", "--radius", "12", "--json"])
 run(["trim", "sharp-limebeer-tourer", "--speed", "20", "--radius", "100", "--json"])
 run(["map", "sharp-limebeer-tourer", "--speeds", "10:30:3", "--lateral-accelerations", "1:5:3",
      "--out", "map.nc"])
