@@ -11,7 +11,7 @@ from singletrack.steady.trim import trim
 from singletrack.sweep.designs import apply_quantities, physical_designs
 from singletrack.sweep.kernels import balance_kernel, linear_kernel, trim_kernel
 from singletrack.vehicles import derived_quantities
-from singletrack.vehicles.cornering import CorneringVehicle
+from singletrack.vehicles.description import CorneringVehicle
 from singletrack.vehicles.geometry import fork_offset_from_trail
 from singletrack.vehicles.motorcycles import Body, combine_bodies
 from singletrack.vehicles.parameters import BenchmarkParameters

@@ -263,7 +263,6 @@ def balance_kernel(params: dict[str, np.ndarray], speeds: np.ndarray) -> Out:
     return out
 
 
-_TRIM_STATUS = {"converged": "ok", "beyond friction": "infeasible", "no equilibrium": "not-converged"}
 
 
 def trim_kernel(params: dict[str, np.ndarray], speeds: np.ndarray,
@@ -282,7 +281,7 @@ def trim_kernel(params: dict[str, np.ndarray], speeds: np.ndarray,
     ('ok', -0.106)
     """
     from singletrack.steady.trim import trim
-    from singletrack.vehicles.cornering import CorneringVehicle
+    from singletrack.vehicles.description import CorneringVehicle
 
     v = np.asarray(speeds, float)
     a = np.asarray(lateral_accelerations, float)
@@ -300,7 +299,7 @@ def trim_kernel(params: dict[str, np.ndarray], speeds: np.ndarray,
         bike = BenchmarkParameters(values={k: float(x[i]) for k, x in params.items()}, name=name)
         r = trim(CorneringVehicle.from_benchmark(bike), np.where(fwd, V, 1.0),
                  lateral_acceleration=A, longitudinal_acceleration=longitudinal_acceleration)  # fmt: skip
-        st = np.vectorize(_TRIM_STATUS.get, otypes=[object])(r.status)
+        st = np.asarray(r.status, dtype=object)  # the one status vocabulary
         good = fwd & (st == "ok")
         for key, val in (("steer_angle_rad", r.steer), ("roll_angle_rad", r.roll),
                          ("steer_torque_Nm", r.steer_torque),
