@@ -72,6 +72,15 @@ def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
 
 
+def _cross_z(w: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``_cross(w * Z, b)`` for a rotation ``w`` (...) about the vertical: (-w b_y, w b_x, 0)."""
+    out = np.zeros(np.broadcast_shapes((*np.shape(w), 3), b.shape))
+    np.multiply(w, b[..., 1], out=out[..., 0])
+    np.negative(out[..., 0], out=out[..., 0])
+    np.multiply(w, b[..., 0], out=out[..., 1])
+    return out
+
+
 def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.einsum("...i,...i->...", a, b)
 
@@ -331,10 +340,10 @@ def _evaluate(model: _Model, layout: _Layout, z: np.ndarray, inp: _Inputs) -> di
     Omega = yaw_rate[..., None] * Z
 
     def velocity(X: np.ndarray) -> np.ndarray:
-        return v_ref + _cross(Omega, X - X_ref)
+        return v_ref + _cross_z(yaw_rate, X - X_ref)
 
     def acceleration(X: np.ndarray) -> np.ndarray:
-        return _cross(Omega, velocity(X)) + inp.ax[..., None] * t_ref
+        return _cross_z(yaw_rate, velocity(X)) + inp.ax[..., None] * t_ref
 
     gvec = -g * Z
     force = np.zeros_like(cfg["CR"])
@@ -347,7 +356,13 @@ def _evaluate(model: _Model, layout: _Layout, z: np.ndarray, inp: _Inputs) -> di
 
     spin_torque = {"rear": 0.0, "front": 0.0}
     for b, X, R in frames:
-        I_world = R @ b.inertia @ np.swapaxes(R, -1, -2)
+        Rt = np.swapaxes(R, -1, -2)
+
+        def inertia_times(v: np.ndarray, R: np.ndarray = R, Rt: np.ndarray = Rt,
+                          inertia: np.ndarray = b.inertia) -> np.ndarray:  # fmt: skip
+            # R I R^T v without forming the world inertia (symmetric I)
+            return _apply(R, _apply(Rt, v) @ inertia)
+
         omega = np.broadcast_to(Omega, X.shape).copy()
         if b.wheel:
             wheel = b.wheel
@@ -355,16 +370,16 @@ def _evaluate(model: _Model, layout: _Layout, z: np.ndarray, inp: _Inputs) -> di
             h_hat = cfg["heading"][wheel]
             r = P - C
             # spin relative to the frame so that the wheel rolls (no longitudinal slip)
-            num = _dot(velocity(C), h_hat) + _dot(_cross(Omega, r), h_hat)
+            num = _dot(velocity(C), h_hat) + _dot(_cross_z(yaw_rate, r), h_hat)
             den = _dot(_cross(a_hat, r), h_hat)
             spin = -num / den
             omega = omega + spin[..., None] * a_hat
-        H = _apply(I_world, omega)
-        gyro = -_cross(Omega, H)  # inertial torque on the body
+        H = inertia_times(omega)
+        gyro = -_cross_z(yaw_rate, H)  # inertial torque on the body
         if b.wheel:
             # quasi-steady a_x: the spin grows with the speed, spin_dot = spin a_x / V; the
             # torque that takes enters the pitch balance and the free wheel's spin balance
-            spin_up = -_apply(I_world, (spin * inp.ax / V)[..., None] * a_hat)
+            spin_up = -inertia_times((spin * inp.ax / V)[..., None] * a_hat)
             gyro = gyro + spin_up
             spin_torque[wheel] = _dot(spin_up, a_hat)
         weight = b.mass * gvec
@@ -477,10 +492,19 @@ def _initial_guess(model: _Model, layout: _Layout, inp: _Inputs) -> np.ndarray:
 
 def _newton(model: _Model, layout: _Layout, inp: _Inputs, z0: np.ndarray, tol: float,
             max_iter: int) -> tuple[np.ndarray, np.ndarray, int]:  # fmt: skip
-    """Damped Newton, vectorised over operating points, finite-difference Jacobian.
+    """Damped Newton, vectorised over operating points, forward-difference Jacobian.
 
-    Each iteration works on the points not yet converged only, so a few slow points do not
-    cost a full-grid evaluation per iteration."""
+    Each iteration works on the points not yet converged only (converged points are never
+    evaluated again), in as few stacked evaluations as possible, whatever the number of
+    points: the full step of every live point is evaluated together with the n forward
+    differences around it, which are the next iteration's Jacobian where the step is taken
+    (the common case: one evaluation per iteration); the points whose full step does not lower
+    the residual evaluate every backtracking length (1/2 ... 1/2^11) at once, each taking its
+    first that does, and their Jacobian is evaluated afresh at the next iteration. A point
+    stops when converged, when no backtracking length lowers its residual (stalled), or when its
+    residual has fallen by less than 10 % over the last :data:`_STALL_WINDOW` iterations while
+    still far from converged (stuck: the continuation takes over there). The iterates are the
+    same as those of the textbook loop (Jacobian at the current point, then the step)."""
     shape = z0.shape[:-1]
     n = z0.shape[-1]
     flat = inp.flat(shape)
@@ -490,44 +514,91 @@ def _newton(model: _Model, layout: _Layout, inp: _Inputs, z0: np.ndarray, tol: f
         if name.startswith(("N_", "Fy_")):
             scale[k] = model.mass * model.g
     h = 1e-7 * scale
+    eye_h = np.diag(h)
     with np.errstate(all="ignore"):
         r_all = _evaluate(model, layout, z, flat)["residual"]
     norm = np.max(np.abs(r_all), axis=-1)
     norm = np.where(np.isfinite(norm), norm, np.inf)
-    live = np.ones(norm.shape, bool)  # not converged and not stalled
+    live = np.ones(norm.shape, bool)  # not converged, not stalled, not stuck
+    jac = np.empty((norm.size, n, n))  # the Jacobian at z where has_jac
+    has_jac = np.zeros(norm.size, bool)
+    history = np.full((_STALL_WINDOW, norm.size), np.inf)  # the last iterations' residuals
+
+    def with_jacobian(points: np.ndarray, where: _Inputs,
+                      columns: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+        """Residuals at ``points`` (m, n) and, in the same stacked evaluation, the
+        forward-difference Jacobians at ``points[columns]`` (all by default)."""
+        m = points.shape[0]
+        q = np.arange(m) if columns is None else columns
+        stack = np.concatenate([points, (points[q][None] + eye_h[:, None, :]).reshape(-1, n)])
+        rr = _evaluate(model, layout, stack, where.take(np.concatenate([np.arange(m),
+                                                                        np.tile(q, n)])))  # fmt: skip
+        rr = rr["residual"]
+        r0, r_fd = rr[:m], rr[m:].reshape(n, q.size, n)
+        return r0, np.moveaxis((r_fd - r0[q][None]) / h[:, None, None], 0, -1)
+
     iterations = 0
     for iterations in range(1, max_iter + 1):  # noqa: B007
         live &= norm > tol
         idx = np.nonzero(live)[0]
         if idx.size == 0:
             break
-        sub, zs, r = flat.take(idx), z[idx], r_all[idx]
+        sub, zs, r, n_now = flat.take(idx), z[idx], r_all[idx], norm[idx]
         with np.errstate(all="ignore"):
-            # all n forward differences in one evaluation over (n x points)
-            z_fd = (zs[None, :, :] + np.diag(h)[:, None, :]).reshape(-1, n)
-            r_fd = _evaluate(model, layout, z_fd, sub.take(np.tile(np.arange(idx.size), n)))
-            r_fd = r_fd["residual"].reshape(n, idx.size, n)
-            J = np.moveaxis((r_fd - r[None]) / h[:, None, None], 0, -1)
+            need = np.nonzero(~has_jac[idx])[0]
+            if need.size:  # first iteration, or after backtracking
+                _, jac[idx[need]] = with_jacobian(zs[need], sub.take(need))
+                has_jac[idx[need]] = True
+            J = jac[idx]
             try:
                 step = np.linalg.solve(J, -r[..., None])[..., 0]
             except np.linalg.LinAlgError:  # a singular point somewhere: least squares, stacked
                 step = (np.linalg.pinv(J) @ -r[..., None])[..., 0]
-        step = np.where(np.isfinite(step), step, 0.0)
-        t = np.ones(idx.size)
-        n_now = norm[idx]
-        for _ in range(12):  # backtracking per point
-            trial = zs + t[:, None] * step
-            with np.errstate(all="ignore"):
-                r_trial = _evaluate(model, layout, trial, sub)["residual"]
+            step = np.where(np.isfinite(step), step, 0.0)
+            trial = zs + step
+            # the next Jacobian only where this step is not expected to converge (Newton's
+            # quadratic convergence takes a residual below _LAST_STEP to the tolerance)
+            far = np.nonzero(n_now > _LAST_STEP)[0]
+            r_trial, J_trial = with_jacobian(trial, sub, far)
             n_trial = np.max(np.abs(r_trial), axis=-1)
             ok = np.isfinite(n_trial) & (n_trial < n_now)
-            if np.all(ok):
-                break
-            t = np.where(ok, t, t / 2)
+            has_jac[idx] = False
+            got = far[ok[far]]
+            jac[idx[got]] = J_trial[ok[far]]
+            has_jac[idx[got]] = True
+            back = np.nonzero(~ok)[0]
+            if back.size:  # every backtracking length of those points in one evaluation
+                nb, nh = back.size, _HALVINGS.size
+                cand = zs[back][None] + _HALVINGS[:, None, None] * step[back][None]
+                r_c = _evaluate(model, layout, cand.reshape(-1, n),
+                                sub.take(np.tile(back, nh)))["residual"].reshape(nh, nb, n)  # fmt: skip
+                n_c = np.max(np.abs(r_c), axis=-1)
+                ok_c = np.isfinite(n_c) & (n_c < n_now[back][None])
+                found = ok_c.any(0)
+                first = np.argmax(ok_c, axis=0)[found]
+                sel = back[found]
+                trial[sel] = cand[first, found]
+                r_trial[sel] = r_c[first, found]
+                n_trial[sel] = n_c[first, found]
+                ok[sel] = True
+                has_jac[idx[sel]] = False  # the Jacobian was at the full step
         acc = idx[ok]
         z[acc], r_all[acc], norm[acc] = trial[ok], r_trial[ok], n_trial[ok]
         live[idx[~ok]] = False  # stalled
+        # stuck: < 10 % progress over the window while far from converged
+        stuck = (norm[idx] > 0.9 * history[0, idx]) & (norm[idx] > tol * 1e3)
+        live[idx[stuck]] = False
+        history[:-1, idx] = history[1:, idx]
+        history[-1, idx] = norm[idx]
     return z.reshape(z0.shape), norm.reshape(shape), iterations
+
+
+#: Backtracking lengths after the full step (the first that lowers the residual is taken).
+_HALVINGS = 0.5 ** np.arange(1, 12)
+#: Iterations over which a point far from converged must make progress to stay in the solve.
+_STALL_WINDOW = 4
+#: Residual below which the next Newton step is expected to converge.
+_LAST_STEP = 1e-6
 
 
 #: A solution beyond these is a spurious branch of the equations (a tyre law's forces are not
@@ -536,6 +607,7 @@ def _newton(model: _Model, layout: _Layout, inp: _Inputs, z0: np.ndarray, tol: f
 PLAUSIBLE_STEER = np.radians(60.0)
 PLAUSIBLE_SLIP = np.radians(25.0)
 CONTINUATION_STEPS = 6
+_CONTINUATION_TOL = 1e-6  # intermediate continuation steps
 
 
 def _spurious(out: dict[str, Any]) -> np.ndarray:
@@ -571,7 +643,9 @@ def _continue_where_needed(model: _Model, layout: _Layout, inp: _Inputs, z: np.n
         target = sub.target / f if inp.mode == "radius" else sub.target * f
         step_inp = dataclasses.replace(sub, target=target)
         z0 = _initial_guess(model, layout, step_inp) if zk is None else zk
-        zk, nk, _ = _newton(model, layout, step_inp, z0, tol, max_iter)
+        # the intermediate steps only start the next one: a looser tolerance there
+        step_tol = tol if k == CONTINUATION_STEPS else max(tol, _CONTINUATION_TOL)
+        zk, nk, _ = _newton(model, layout, step_inp, z0, step_tol, max_iter)
     better = (nk <= tol * 1e3) & ~_implausible(model, layout, zk, step_inp)
     z[idx[better]], norm[idx[better]] = zk[better], nk[better]
     return z.reshape(*shape, n), norm.reshape(shape)

@@ -11,10 +11,33 @@ import pandas as pd
 
 from singletrack.errors import SingletrackError
 from singletrack.trials.compare import TYRES, fit_tables, lean_table, model_predictions
-from singletrack.trials.format import TrialMeta, find_trials, read_trial
-from singletrack.trials.reduce import reduce_signals, reduce_trial
+from singletrack.trials.format import SIGNAL_COLUMNS, TrialMeta, find_trials, read_meta, read_trial, trial_files
+from singletrack.trials.reduce import reduce_row_groups, reduce_signals, reduce_trial
 
-__all__ = ["BatchResult", "process_folder", "process_trials"]
+__all__ = ["MAX_ROWS_IN_MEMORY", "BatchResult", "process_folder", "process_trials"]
+
+
+def _rows_in_memory() -> int:
+    """Rows of signals that fit in a quarter of the physical memory, counting the reduction's
+    three times the signals' size."""
+    try:
+        memory = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (ValueError, OSError, AttributeError):  # pragma: no cover
+        memory = 8 << 30
+    return int(memory / 4 / (3 * 8 * len(SIGNAL_COLUMNS)))
+
+
+#: A Parquet trial with more rows is reduced by row groups (memory: about a third of it).
+MAX_ROWS_IN_MEMORY = _rows_in_memory()
+
+
+def _parquet_rows(path: os.PathLike[str]) -> int:
+    import pyarrow.parquet as pq
+
+    try:
+        return int(pq.ParquetFile(path).metadata.num_rows)
+    except (OSError, ValueError):
+        return 0  # unreadable: read_trial says why
 
 
 @dataclasses.dataclass
@@ -56,13 +79,23 @@ def process_folder(folder: str | os.PathLike[str], tyres: Sequence[str] = TYRES,
     stems, problems = find_trials(folder)
     blocks, metas = [], {}
     for stem in stems:
+        # one trial at a time (memory: the largest trial); Parquet by row groups beyond
+        # MAX_ROWS_IN_MEMORY rows
         try:
-            trial = read_trial(stem)
-            if trial.meta.id in metas:
-                raise SingletrackError(f"{trial.meta_file}: trial.id {trial.meta.id!r} is not "
+            meta_file, signal_file = trial_files(stem)
+            big = (signal_file.suffix.lower() == ".parquet"
+                   and _parquet_rows(signal_file) > MAX_ROWS_IN_MEMORY)  # fmt: skip
+            meta = read_meta(meta_file)
+            if meta.id in metas:
+                raise SingletrackError(f"{meta_file}: trial.id {meta.id!r} is not "
                                        "unique in the batch: expected unique ids")  # fmt: skip
-            blocks.append(reduce_trial(trial))
-            metas[trial.meta.id] = trial.meta
+            if big:
+                blocks.append(reduce_row_groups(meta, signal_file, meta_file=meta_file))
+            else:
+                trial = read_trial(stem)
+                blocks.append(reduce_trial(trial))
+                del trial
+            metas[meta.id] = meta
         except SingletrackError as exc:
             problems.append(str(exc))
     return _finish(blocks, metas, problems, tyres, radius)

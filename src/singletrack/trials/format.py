@@ -12,7 +12,7 @@ import dataclasses
 import math
 import os
 import sys
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -33,7 +33,9 @@ __all__ = [
     "TrialBicycle",
     "TrialMeta",
     "find_trials",
+    "iter_signal_chunks",
     "read_trial",
+    "trial_files",
     "write_trial",
 ]
 
@@ -202,13 +204,22 @@ def read_signals(path: str | os.PathLike[str]) -> dict[str, np.ndarray]:
         raise
     except (OSError, ValueError, pd.errors.ParserError) as exc:
         raise DataFormatError(f"{src}: cannot read the signals ({exc})") from None
-    missing = [c for c in SIGNAL_COLUMNS if c not in frame.columns]
+    out = _validated(frame, src, path.suffix.lower() == ".parquet")
+    _check_time(out["time"], src, path.suffix.lower() == ".parquet")
+    return out
+
+
+def _validated(frame: pd.DataFrame, src: str, parquet: bool, offset: int = 0,
+               columns: Any = None) -> dict[str, np.ndarray]:  # fmt: skip
+    """The required ``columns`` (all by default) of a frame of signals, checked, as float64
+    (``offset``: the frame's first row in the file, for messages)."""
+    wanted = {c: SIGNAL_COLUMNS[c] for c in (columns or SIGNAL_COLUMNS)}
+    missing = [c for c in wanted if c not in frame.columns]
     if missing:
         raise DataFormatError(f"{src}: missing column(s) {', '.join(missing)}: expected the "
                               f"columns {', '.join(SIGNAL_COLUMNS)}")  # fmt: skip
     out = {}
-    parquet = path.suffix.lower() == ".parquet"
-    for column, unit in SIGNAL_COLUMNS.items():
+    for column, unit in wanted.items():
         series = frame[column]
         if parquet:
             # the spec: float64 columns (wheel_pulse may be integer or boolean)
@@ -223,22 +234,68 @@ def read_signals(path: str | os.PathLike[str]) -> dict[str, np.ndarray]:
         bad = ~np.isfinite(values)
         if bad.any():
             row = int(np.argmax(bad))
-            where = f"line {row + 2}" if not parquet else f"row {row + 1}"
+            where = f"line {row + 2 + offset}" if not parquet else f"row {row + 1 + offset}"
             raise DataFormatError(f"{src}: column {column}, {where}: {str(series.iloc[row])!r}: "
                                   f"expected a finite number ({unit})")  # fmt: skip
         out[column] = values
-    if len(out["time"]) < 2 or not np.all(np.diff(out["time"]) > 0):
-        row = int(np.argmax(np.diff(out["time"]) <= 0)) + 2 if len(out["time"]) >= 2 else 1
+    if "wheel_pulse" in out:
+        pulse = out["wheel_pulse"]
+        if not np.all((pulse == 0) | (pulse == 1)):
+            row = int(np.argmax((pulse != 0) & (pulse != 1)))
+            where = f"line {row + 2 + offset}" if not parquet else f"row {row + 1 + offset}"
+            raise DataFormatError(f"{src}: column wheel_pulse, {where}: {float(pulse[row]):g}: "
+                                  "expected 0 or 1")  # fmt: skip
+    return out
+
+
+def _check_time(t: np.ndarray, src: str, parquet: bool, offset: int = 0,
+                previous: float | None = None, whole: bool = True) -> None:  # fmt: skip
+    """Strictly increasing sample times (``previous``: the last time of the chunk before)."""
+    if previous is not None:
+        t = np.concatenate([[previous], t])
+        offset -= 1
+    if (whole and len(t) < 2) or not np.all(np.diff(t) > 0):
+        row = int(np.argmax(np.diff(t) <= 0)) + 2 + offset if len(t) >= 2 else 1
         where = f"line {row + 1}" if not parquet else f"row {row}"
         raise DataFormatError(f"{src}: column time, {where}: expected strictly increasing "
                               "sample times (s), at least two samples")  # fmt: skip
-    pulse = out["wheel_pulse"]
-    if not np.all((pulse == 0) | (pulse == 1)):
-        row = int(np.argmax((pulse != 0) & (pulse != 1)))
-        where = f"line {row + 2}" if not parquet else f"row {row + 1}"
-        raise DataFormatError(f"{src}: column wheel_pulse, {where}: {float(pulse[row]):g}: "
-                              "expected 0 or 1")  # fmt: skip
-    return out
+
+
+def iter_signal_chunks(path: str | os.PathLike[str], rows: int | None = None,
+                       columns: Any = None) -> Iterator[tuple[int, dict[str, np.ndarray]]]:  # fmt: skip
+    """A Parquet signal file read by row groups (or batches of at most ``rows`` rows), each
+    checked as :func:`read_signals` checks the whole file: (first row, columns as float64).
+    Memory: one chunk."""
+    import pyarrow.parquet as pq
+
+    path = Path(path)
+    src = str(path)
+    wanted = list(columns or SIGNAL_COLUMNS)
+    try:
+        pf = pq.ParquetFile(path)
+        names = set(pf.schema_arrow.names)
+    except (OSError, ValueError) as exc:
+        raise DataFormatError(f"{src}: cannot read the signals ({exc})") from None
+    missing = [c for c in SIGNAL_COLUMNS if c not in names]
+    if missing:
+        raise DataFormatError(f"{src}: missing column(s) {', '.join(missing)}: expected the "
+                              f"columns {', '.join(SIGNAL_COLUMNS)}")  # fmt: skip
+    if rows is None:
+        batches = (pf.read_row_group(k, columns=wanted) for k in range(pf.num_row_groups))
+    else:
+        batches = pf.iter_batches(batch_size=rows, columns=wanted)
+    offset, last = 0, None
+    for batch in batches:
+        chunk = _validated(batch.to_pandas(), src, True, offset, wanted)
+        if "time" in chunk:
+            _check_time(chunk["time"], src, True, offset, last, whole=False)
+            if chunk["time"].size:
+                last = float(chunk["time"][-1])
+        yield offset, chunk
+        offset += batch.num_rows
+    if offset < 2:
+        raise DataFormatError(f"{src}: column time: expected strictly increasing sample times "
+                              "(s), at least two samples")  # fmt: skip
 
 
 def _with(base: Path, suffix: str) -> Path:
@@ -257,9 +314,9 @@ def _find(base: Path, suffix: str) -> Path | None:
     return None
 
 
-def read_trial(stem: str | os.PathLike[str]) -> Trial:
-    """The trial ``STEM.toml`` with ``STEM.csv`` or ``STEM.parquet`` (``stem`` may name any of
-    them)."""
+def trial_files(stem: str | os.PathLike[str]) -> tuple[Path, Path]:
+    """(metadata, signals) files of the trial ``STEM`` (``stem`` may name any of them),
+    checked to exist and pair."""
     stem = Path(stem)
     # names may contain dots (S1-R09.14-...): add suffixes to the name, never with_suffix
     base = stem.with_suffix("") if stem.suffix.lower() in (".csv", ".parquet", ".toml") else stem
@@ -270,7 +327,14 @@ def read_trial(stem: str | os.PathLike[str]) -> Trial:
     if len(signal_files) != 1:
         raise DataFormatError(f"{base}: expected exactly one of {base.name}.csv or "
                               f"{base.name}.parquet, found {len(signal_files)}")  # fmt: skip
-    return Trial(read_meta(meta_file), read_signals(signal_files[0]), signal_files[0], meta_file)
+    return meta_file, signal_files[0]
+
+
+def read_trial(stem: str | os.PathLike[str]) -> Trial:
+    """The trial ``STEM.toml`` with ``STEM.csv`` or ``STEM.parquet`` (``stem`` may name any of
+    them)."""
+    meta_file, signal_file = trial_files(stem)
+    return Trial(read_meta(meta_file), read_signals(signal_file), signal_file, meta_file)
 
 
 def find_trials(folder: str | os.PathLike[str]) -> tuple[list[Path], list[str]]:
