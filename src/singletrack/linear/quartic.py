@@ -36,7 +36,7 @@ import numpy as np
 
 __all__ = ["quartic_roots"]
 
-_NEWTON_STEPS = 2
+_NEWTON_STEPS = 1
 _FALLBACK_RESIDUAL = 1e-12
 _CUBIC_STEPS = 1
 
@@ -97,11 +97,12 @@ def _quartic_roots(a4, a3, a2, a1, a0):
     # 3. Newton on the factorisation
     P1, Q1, P2, Q2, res = _polish_factors(P1, Q1, P2, Q2, B, C, D, E, _NEWTON_STEPS)
 
-    # 4. roots of each quadratic, unscaled
+    # 4. roots of each quadratic, unscaled: the roots of s^2 + sigma P s + sigma^2 Q (exact:
+    # sigma is a power of two)
     out = np.empty((*P1.shape, 4), complex)
-    _quadratic_roots(P1, Q1, out[..., 0], out[..., 1])
-    _quadratic_roots(P2, Q2, out[..., 2], out[..., 3])
-    out *= sigma[..., None]
+    sigma2 = sigma * sigma
+    _quadratic_roots(P1 * sigma, Q1 * sigma2, out[..., 0], out[..., 1])
+    _quadratic_roots(P2 * sigma, Q2 * sigma2, out[..., 2], out[..., 3])
 
     # 5. safety net: where Newton did not converge (overflow, or factors sharing a root from a
     # poor start), use LAPACK on the companion matrix of those few points
@@ -125,17 +126,16 @@ def _largest_cubic_root(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarr
     pp = P * third
     disc = 0.25 * Q * Q + pp * pp * pp
     one = disc > 0
-    S = np.empty_like(disc)
+    # both closed forms on the whole stack, then the right one per point (cheaper than
+    # gathering and scattering the two subsets)
     # one real root (disc > 0): Cardano in the cancellation-free form
-    Q1, P1 = Q[one], pp[one]
-    w = np.cbrt(-0.5 * Q1 - np.copysign(np.sqrt(disc[one]), Q1))
-    S[one] = np.where(w != 0, w - P1 / w, 0.0)
+    w = np.cbrt(-0.5 * Q - np.copysign(np.sqrt(np.maximum(disc, 0.0)), Q))
+    S_one = np.where(w != 0, w - pp / w, 0.0)
     # three real roots (disc <= 0, so P <= 0): the largest is at k = 0
-    three = ~one
-    Q3, P3 = Q[three], pp[three]
-    m = np.sqrt(np.maximum(-P3, 0.0))
-    cos3 = np.where(m > 0, -0.5 * Q3 / (m * m * m), 0.0)
-    S[three] = 2.0 * m * np.cos(np.arccos(np.clip(cos3, -1.0, 1.0)) * third)
+    m = np.sqrt(np.maximum(-pp, 0.0))
+    cos3 = np.where(m > 0, -0.5 * Q / (m * m * m), 0.0)
+    S_three = 2.0 * m * np.cos(np.arccos(np.clip(cos3, -1.0, 1.0)) * third)
+    S = np.where(one, S_one, S_three)
     S = np.maximum(S - a3, 0.0)
     # Newton polish (the closed form loses digits to cancellation)
     for _ in range(_CUBIC_STEPS):
