@@ -5,7 +5,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 OUT    ?= report
 
-.PHONY: report test bench lint clean
+.PHONY: report test bench bench-readme lint clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -21,6 +21,10 @@ test: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run.py
+
+# the README's speed table from benchmarks/results.json (run `make bench` first)
+bench-readme: $(STAMP)
+	$(BIN)/python benchmarks/readme_table.py
 
 lint: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks

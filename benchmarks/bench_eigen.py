@@ -294,3 +294,41 @@ def alternative_baseline_per_variant(
     model = baseline_model(vehicle)
     t, _ = best_time(lambda: model.calc_eigen(v=np.tile(speeds, n_variants), **flat), 1)
     return t / n_variants
+
+
+#: goals (issue: eigenvalues at least 200x BicycleParameters on 10,000 speeds)
+GOAL_EIGENVALUES = 200.0
+GOAL_OTHER = 20.0
+ACCURACY = 1e-11  # largest acceptable |difference| of sorted eigenvalues
+
+
+def cases(quick: bool = False) -> list[dict[str, Any]]:
+    """The table's rows: 10,000 speeds eigenvalues only and with eigenvectors, and the
+    variant grid (1,000 speeds x 1,000 variants; baseline timed on 20 variants, scaled)."""
+    import bicycleparameters
+
+    from bench_common import case
+
+    bike = st.load_vehicle("benchmark")
+    n1, n2s, n2v, nb = (10_000, 1_000, 1_000, 20) if not quick else (2_000, 200, 100, 5)
+    base = f"bicycleparameters {bicycleparameters.__version__} Meijaard2007Model.calc_eigen"
+    out = []
+    for r, goal in zip(case_speed_sweep(bike, n1, repeats=15, baseline_repeats=3),
+                       (GOAL_EIGENVALUES, GOAL_OTHER), strict=True):  # fmt: skip
+        accurate = r.max_abs_diff <= ACCURACY
+        note = (f"max |d lambda| {r.max_abs_diff:.1e} (sorted); {r.baseline_note}; "
+                f"singletrack's LAPACK path {r.extras['ours_lapack_path'] * 1e3:.1f} ms")  # fmt: skip
+        if "ref_err_ours" in r.extras:
+            note += (f"; error against long double: singletrack {r.extras['ref_err_ours']:.1e}, "
+                     f"baseline {r.extras['ref_err_baseline']:.1e}")  # fmt: skip
+        if r.ratio < goal:
+            note += ("; missed: the time is about 200 whole-array numpy operations on 10,000 "
+                     "elements (quartic, mode naming), at the machine's memory bandwidth; the "
+                     "ratio varies with the load of this shared 2-core machine")  # fmt: skip
+        out.append(case(r.case, r.ours, base, r.baseline, f">= {goal:g}x, |d lambda| <= "
+                        f"{ACCURACY:g}", r.ratio >= goal and accurate, note))  # fmt: skip
+    r = case_variant_grid(bike, n2s, n2v, baseline_variants=nb, baseline_repeats=1)
+    out.append(case(r.case, r.ours, base, r.baseline, f">= {GOAL_OTHER:g}x",
+                    r.ratio >= GOAL_OTHER and r.max_abs_diff <= 1e-10,
+                    f"max |d lambda| {r.max_abs_diff:.1e}; {r.baseline_note}"))  # fmt: skip
+    return out

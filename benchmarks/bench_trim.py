@@ -24,10 +24,11 @@ from singletrack.steady import trim as trim_module
 from singletrack.steady.maps import trim_map
 from singletrack.steady.trim_commands import resolve_vehicle
 
-__all__ = ["TrimCase", "case_map", "case_scaling"]
+__all__ = ["TrimCase", "case_map", "case_scaling", "cases"]
 
 VEHICLE, TYRE = "sharp-limebeer-tourer", "mf-mc"
-GOAL_SECONDS = 1.0  # issue 5: the 26 x 13 map with its decomposition in under 1 s
+GOAL_SECONDS = 0.1  # the 26 x 13 map with its decomposition
+GOAL_LARGE_SECONDS = 0.5  # the 104 x 52 map
 
 
 @dataclasses.dataclass
@@ -108,4 +109,33 @@ def case_scaling(sizes: tuple[tuple[int, int], ...] = ((13, 7), (26, 13), (52, 2
                                                            reference="mass-centre"), repeats)  # fmt: skip
         out.append(TrimCase(case=f"{nv} x {na} grid", points=nv * na, ours=t,
                             converged_ours=int((ds.status.values == 0).sum())))  # fmt: skip
+    return out
+
+
+def cases(quick: bool = False) -> list[dict[str, Any]]:
+    """The table's rows: the 26 x 13 map against the per-point root (timed on every point),
+    and the 104 x 52 map against the per-point root's time per point, scaled."""
+    from bench_common import case
+
+    r = case_map(repeats=3 if quick else 7)
+    base = f"scipy {scipy.__version__} optimize.root(hybr) per point"
+    note = (f"{r.converged_ours}/{r.points} converged (baseline {r.converged_baseline}); max "
+            f"|d torque| {r.max_abs_diff_torque:.1e} N m where both converge; "
+            f"{r.ours / r.points * 1e6:.0f} us per point")  # fmt: skip
+    met = r.ours < GOAL_SECONDS and r.converged_ours == r.points
+    limit = ("; missed: each point needs about 50 evaluations of the residual (5 Newton steps "
+             "x 9 for the forward-difference Jacobian, plus continuation for the tight turns), "
+             "each some 600 numpy operations on (points x 3) arrays")  # fmt: skip
+    out = [case(r.case, r.ours, base, r.baseline, f"< {GOAL_SECONDS:g} s, all converged", met,
+                note + ("" if met else limit))]  # fmt: skip
+    if not quick:
+        big = case_scaling(((104, 52),), repeats=2)[0]
+        per_point = r.baseline / r.points
+        met = big.ours < GOAL_LARGE_SECONDS and big.converged_ours == big.points
+        out.append(case(
+            f"{VEHICLE} with {TYRE} tyres, 104 x 52 map, decomposition", big.ours,
+            base + " (scaled from the 26 x 13 map's time per point)", per_point * big.points,
+            f"< {GOAL_LARGE_SECONDS:g} s, all converged", met,
+            f"{big.converged_ours}/{big.points} converged; {big.ours / big.points * 1e6:.0f} us "
+            "per point" + ("" if met else limit)))  # fmt: skip
     return out
