@@ -82,7 +82,8 @@ def _cross_z(w: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    return np.einsum("...i,...i->...", a, b)
+    # component-wise: faster than einsum on (points x 3) stacks
+    return a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1] + a[..., 2] * b[..., 2]
 
 
 def _unit(a: np.ndarray) -> np.ndarray:
