@@ -83,21 +83,20 @@ def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
 
 
 def _moving_mean(x: np.ndarray, k: int) -> np.ndarray:
-    """``np.convolve(x, np.ones(k) / k, mode="same")`` in O(len(x)) by a cumulative sum."""
-    n = x.size
-    c = np.concatenate([[0.0], np.cumsum(x)])
-    i = np.arange(n)
-    hi = np.minimum(i + (k - 1) // 2 + 1, n)  # the window [i + (k-1)//2 - k + 1, i + (k-1)//2]
-    lo = np.maximum(i + (k - 1) // 2 - k + 1, 0)
-    return (c[hi] - c[lo]) / k
+    """``np.convolve(x, np.ones(k) / k, mode="same")`` in O(len(x)): a cumulative sum of ``x``
+    padded with the zeros that "same" implies, differenced ``k`` apart."""
+    half = (k - 1) // 2
+    c = np.cumsum(np.concatenate([np.zeros(k - half), x, np.zeros(half)]))
+    return (c[k:] - c[:-k]) / k
 
 
 def _periods(meta: TrialMeta, t: np.ndarray, u: np.ndarray, r_all: np.ndarray,
-             n_block: int) -> list[tuple[float, float]]:  # fmt: skip
-    """The steady periods (s): the metadata's, else found (module docstring)."""
+             dt: float) -> list[tuple[float, float]]:  # fmt: skip
+    """The steady periods (s): the metadata's, else found (module docstring); ``dt`` is the
+    median sampling interval."""
     if meta.steady_periods:
         return [(max(t[0], s), min(t[-1], e)) for s, e in meta.steady_periods]
-    dt = float(np.median(np.diff(t)))
+    n_block = round(BLOCK_SECONDS / dt)
     # 1 s moving means, so that sensor noise does not break the runs
     r_smooth = _moving_mean(r_all, max(1, round(1.0 / dt)))
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -284,8 +283,8 @@ def reduce_signals(meta: TrialMeta, signals: Mapping[str, np.ndarray], g: float 
     t = signals["time"]
     u = speed_from_pulses(t, signals["wheel_pulse"], meta.bicycle.front_wheel_circumference)
     ch = _channels(meta, signals, u)
-    n_block = round(BLOCK_SECONDS / float(np.median(np.diff(t))))
-    periods = _periods(meta, t, u, _yaw_rate(ch["w2"], ch["w3"]), n_block)
+    dt = float(np.median(np.diff(t)))
+    periods = _periods(meta, t, u, _yaw_rate(ch["w2"], ch["w3"]), dt)
     t0, i0, i1 = _block_bounds(t, periods)
     if t0.size == 0:
         return pd.DataFrame([], columns=_COLUMNS)
@@ -318,8 +317,7 @@ def reduce_row_groups(meta: TrialMeta, path: str | os.PathLike[str], g: float = 
     del t_parts, r_parts
     u = speed_from_pulses(t, np.concatenate(p_parts), b.front_wheel_circumference)
     del p_parts
-    n_block = round(BLOCK_SECONDS / float(np.median(np.diff(t))))
-    periods = _periods(meta, t, u, r_all, n_block)
+    periods = _periods(meta, t, u, r_all, float(np.median(np.diff(t))))
     del r_all
     t0, i0, i1 = _block_bounds(t, periods)
     if t0.size == 0:
