@@ -52,7 +52,10 @@ import resource, sys, time
 sys.path[:0] = {path!r}
 from singletrack.trials.format import read_meta, read_trial
 from singletrack.trials.reduce import reduce_row_groups, reduce_trial
-before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+import gc
+gc.collect()
+# the resident memory now (KiB), not the import's peak: the reduction's peak is measured from it
+before = int(next(ln for ln in open("/proc/self/status") if ln.startswith("VmRSS")).split()[1])
 t = time.perf_counter()
 if {streamed!r}:
     blocks = reduce_row_groups(read_meta({toml!r}), {parquet!r})
@@ -113,7 +116,7 @@ def cases(quick: bool = False) -> list[dict[str, Any]]:
             "read_trial + reduce_trial of the whole file (peak memory)", float("nan"),
             "peak memory below reading the file whole, same blocks",
             rss_stream < rss_whole and n_stream == n_whole,
-            f"peak resident memory beyond the imports {rss_stream / 1e6:.0f} MB streamed vs "
+            f"peak resident memory beyond that after the imports {rss_stream / 1e6:.0f} MB streamed vs "
             f"{rss_whole / 1e6:.0f} MB whole (fresh processes; ratio column: whole / streamed); "
             "the time includes reading", ratio=rss_whole / max(rss_stream, 1.0)))  # fmt: skip
     return rows

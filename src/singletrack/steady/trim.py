@@ -29,11 +29,13 @@ the same longitudinal slip (seed 003), otherwise the rear wheel drives and the f
 (its spin balance). The steering torque follows from the front assembly's moment balance about
 the steer axis.
 
-Solve: damped Newton over all points at once (finite-difference Jacobian, all columns in one
-stacked evaluation; each iteration works on the points not yet converged). A point that fails,
-or lands on a spurious branch (steer beyond 60 deg or a slip angle beyond 25 deg, where no tyre
-law is meant to work), is solved again by continuation from a mild turn to the asked one; if
-that fails too, it is reported with the reason.
+Solve: damped Newton over all points at once (forward-difference Jacobian, all columns in one
+stacked evaluation, evaluated together with the step that leads to its point; every
+backtracking length of the points that need one in one more evaluation; each iteration works on
+the points not yet converged). A point that fails, stops making progress (less than 10 % over
+four iterations) or lands on a spurious branch (steer beyond 60 deg or a slip angle beyond
+25 deg, where no tyre law is meant to work), is solved again by continuation from a mild turn
+to the asked one; if that fails too, it is reported with the reason.
 
 Decomposition (seed 003 Fig. 4): each component is the moment an effect exerts on the front
 assembly (front frame and front wheel) about the steer axis, ISO sign (positive steers left,
