@@ -48,21 +48,32 @@ def hour_trial(seconds: float = 3600.0, rate: float = 1000.0):
 
 
 _RSS = """
-import resource, sys, time
+import sys, time
 sys.path[:0] = {path!r}
 from singletrack.trials.format import read_meta, read_trial
 from singletrack.trials.reduce import reduce_row_groups, reduce_trial
 import gc
 gc.collect()
-# the resident memory now (KiB), not the import's peak: the reduction's peak is measured from it
-before = int(next(ln for ln in open("/proc/self/status") if ln.startswith("VmRSS")).split()[1])
+
+
+def status(key):
+    return int(next(ln for ln in open("/proc/self/status") if ln.startswith(key)).split()[1])
+
+
+# the reduction's own peak: reset the peak resident size (Linux), measure from the level now
+try:
+    with open("/proc/self/clear_refs", "w") as f:
+        f.write("5")
+except OSError:
+    pass
+before = status("VmRSS")
 t = time.perf_counter()
 if {streamed!r}:
     blocks = reduce_row_groups(read_meta({toml!r}), {parquet!r})
 else:
     blocks = reduce_trial(read_trial({parquet!r}))
 t = time.perf_counter() - t
-print((resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before) * 1024, t, len(blocks))
+print((status("VmHWM") - before) * 1024, t, len(blocks))
 """
 
 
