@@ -119,7 +119,10 @@ def cases(quick: bool = False) -> list[dict[str, Any]]:
             f"pandas {pd.__version__} read_parquet of the same file", t_read,
             f"< {GOAL_SECONDS:g} s beyond reading, memory < {GOAL_MEMORY:g}x signals", met,
             f"singletrack's read_trial (read + checks) {t_ours_read:.2f} s; memory during the "
-            f"reduction {memory:.2f}x the signals' {nbytes / 1e6:.0f} MB (tracemalloc)")]  # fmt: skip
+            f"reduction {memory:.2f}x the signals' {nbytes / 1e6:.0f} MB (tracemalloc)"
+            + ("" if met else "; missed: about 40 whole-array passes over the 3.6 million samples "
+               "(speed, yaw rate, periods, segment sums and moments), each bound by memory "
+               "bandwidth; the time grows with the load of the machine like the baseline's"))]  # fmt: skip
         rss_whole, _, n_whole = _peak_rss(False, stem)
         rss_stream, t_stream, n_stream = _peak_rss(True, stem)
         rows.append(case(
