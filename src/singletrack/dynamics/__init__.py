@@ -1,0 +1,25 @@
+"""Nonlinear equations of motion, equilibria, linearisation, stability maps and simulation.
+
+See :mod:`singletrack.dynamics.whipple` for the model, its derivation and the sign convention
+(benchmark axes inside, ISO 8855 at the boundary).
+"""
+
+from singletrack.dynamics.linearise import (
+    Equilibrium,
+    benchmark_matrices_nonlinear,
+    linearise,
+    steady_turn,
+    straight_running,
+)
+from singletrack.dynamics.whipple import WhippleModel, to_iso, whipple_model
+
+__all__ = [
+    "Equilibrium",
+    "WhippleModel",
+    "benchmark_matrices_nonlinear",
+    "linearise",
+    "steady_turn",
+    "straight_running",
+    "to_iso",
+    "whipple_model",
+]

@@ -1,0 +1,212 @@
+"""Derive the no-slip (Carvallo-Whipple) kinematics with sympy and generate numpy code.
+
+This module is run once by a developer (``python -m singletrack.dynamics.derive``) and by a
+slow test that regenerates the code and compares it with the committed
+``_generated/whipple.py``; nothing imports it at run time, so sympy is a development
+dependency only.
+
+What is derived (benchmark axes inside: x forward, y right, **z down**; Meijaard et al. 2007):
+
+* coordinates q = (x, y, yaw, roll, pitch, rear_angle, steer, front_angle): x, y the rear
+  contact point in the ground plane, the rear frame B oriented by yaw about z, roll about the
+  new x and pitch about the new y (the benchmark's sequence); the front frame H turned by steer
+  about the steer axis fixed in B (tilted back by lam from z); the wheels R and F spinning about
+  B.y and H.y;
+* generalised speeds u = dq/dt (all eight);
+* toroidal tyres: the contact point is the wheel centre plus (r - rho) along the wheel plane's
+  lowest in-plane direction plus rho straight down (rho = 0: knife edge);
+* per body k (B, H, R, F): the Jacobians J_k = d v_k / d u, G_k = d omega_k / d u and the
+  velocity-product (bias) accelerations a_k(q, u) = dJ_k/dt u, alpha_k = dG_k/dt u; the
+  rotation matrices of B and H; the mass centres' heights;
+* the five no-slip velocity constraints A(q) u = 0 (rear contact x, y; front contact x, y, z)
+  with their bias dA/dt u, and the holonomic constraint (front contact on the ground) with its
+  derivative in pitch.
+
+Everything is yaw-invariant, so all vectors are given in the yaw frame (the ground frame turned
+by the yaw angle): the expressions are differentiated first, then evaluated at yaw = 0. Kane's
+equations are assembled from these numerically in :mod:`singletrack.dynamics.whipple`.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+__all__ = ["GENERATED_PATH", "generate", "generated_source"]
+
+GENERATED_PATH = Path(__file__).parent / "_generated" / "whipple.py"
+
+PARAMS = ("w", "c", "lam", "rR", "rF", "rhoR", "rhoF", "xB", "zB", "xH", "zH")
+
+
+def _derive():  # pragma: no cover - exercised by the slow regeneration test
+    import sympy as sm
+    import sympy.physics.mechanics as me
+
+    t = me.dynamicsymbols._t
+    q = me.dynamicsymbols("q1:9")
+    u = me.dynamicsymbols("u1:9")
+    x, y, yaw, roll, pitch, thR, steer, thF = q
+    w, c, lam, rR, rF, rhoR, rhoF, xB, zB, xH, zH = sm.symbols(PARAMS, real=True)
+    qd = {qi.diff(t): ui for qi, ui in zip(q, u, strict=True)}
+
+    N = me.ReferenceFrame("N")
+    Y = N.orientnew("Y", "Axis", (yaw, N.z))
+    L = Y.orientnew("L", "Axis", (roll, Y.x))
+    B = L.orientnew("B", "Axis", (pitch, L.y))
+    steer_axis = sm.sin(lam) * B.x + sm.cos(lam) * B.z
+    H = me.ReferenceFrame("H")
+    H.orient_axis(B, steer_axis, steer)
+    R = B.orientnew("R", "Axis", (thR, B.y))
+    F = H.orientnew("F", "Axis", (thF, H.y))
+
+    O = me.Point("O")
+    PR = O.locatenew("PR", x * N.x + y * N.y)
+    # rear wheel: its axle is B.y = L.y, so the lowest in-plane direction is L.z exactly
+    CR = PR.locatenew("CR", -(rR - rhoR) * L.z - rhoR * N.z)
+    # rear frame points in the reference configuration (rear wheel centre at (0, 0, -rR))
+    GB = CR.locatenew("GB", xB * B.x + (zB + rR) * B.z)
+    # the steer axis passes through the ground point (w + c, 0, 0) of the reference
+    # configuration; S is the point of the axis nearest the front wheel centre (w, 0, -rF)
+    S0 = CR.locatenew("S0", (w + c) * B.x + rR * B.z)
+    dx, dz = -c, -rF  # front wheel centre relative to S0 in the reference configuration
+    along = dx * sm.sin(lam) + dz * sm.cos(lam)
+    S = S0.locatenew("S", along * steer_axis)
+    perp = (dx - along * sm.sin(lam)) * B.x + (dz - along * sm.cos(lam)) * B.z
+    perpH = perp.express(B).subs({}).to_matrix(B)
+    CF = S.locatenew("CF", perpH[0] * H.x + perpH[2] * H.z)
+    hx = xH - (w + c) - along * sm.sin(lam)
+    hz = zH - along * sm.cos(lam)
+    GH = S.locatenew("GH", hx * H.x + hz * H.z)
+    # front wheel contact: lowest in-plane direction of the front wheel
+    a = H.y
+    nz = a.dot(N.z)
+    dF = (N.z - nz * a) / sm.sqrt(1 - nz**2)
+    PF = CF.locatenew("PF", (rF - rhoF) * dF + rhoF * N.z)
+
+    def vel(point):
+        return point.pos_from(O).dt(N).subs(qd)
+
+    def omega(frame):
+        return frame.ang_vel_in(N).subs(qd)
+
+    bodies = {"B": (GB, B), "H": (GH, H), "R": (CR, R), "F": (CF, F)}
+    out: dict[str, sm.Matrix] = {}
+    at0 = {yaw: 0}
+
+    def comps(vec):
+        return vec.to_matrix(N)
+
+    for name, (point, frame) in bodies.items():
+        v = comps(vel(point))
+        om = comps(omega(frame))
+        J = v.jacobian(u)
+        G = om.jacobian(u)
+        # bias: time derivative with du/dt = 0 (the remaining terms are J du/dt)
+        a_bias = sum((v.diff(qi) * ui for qi, ui in zip(q, u, strict=True)), sm.zeros(3, 1))
+        al_bias = sum((om.diff(qi) * ui for qi, ui in zip(q, u, strict=True)), sm.zeros(3, 1))
+        out[f"J{name}"] = J.subs(at0)
+        out[f"G{name}"] = G.subs(at0)
+        out[f"a{name}"] = a_bias.subs(at0)
+        out[f"al{name}"] = al_bias.subs(at0)
+        out[f"z{name}"] = sm.Matrix([point.pos_from(O).dot(N.z)]).subs(at0)
+    # no-slip: velocity of the wheel's material point at the contact point
+    vR = comps(vel(CR) + omega(R).cross(PR.pos_from(CR)))
+    vF = comps(vel(CF) + omega(F).cross(PF.pos_from(CF)))
+    cons = sm.Matrix([vR[0], vR[1], vF[0], vF[1], vF[2]])
+    A = cons.jacobian(u)
+    c_bias = sum((cons.diff(qi) * ui for qi, ui in zip(q, u, strict=True)), sm.zeros(5, 1))
+    out["A"] = A.subs(at0)
+    out["Ab"] = c_bias.subs(at0)
+    out["RB"] = B.dcm(N).T.subs(at0)  # columns: B's axes in yaw-frame components
+    out["RH"] = H.dcm(N).T.subs(at0)
+    out["rear_contact_z_check"] = sm.Matrix([vR[2]]).subs(at0)
+    hol = sm.Matrix([PF.pos_from(O).dot(N.z)]).subs(at0)
+    out["hol"] = hol
+    out["hol_pitch"] = hol.diff(pitch)
+    out["hol_steer"] = hol.diff(steer)
+    out["hol_roll"] = hol.diff(roll)
+    pf = PF.pos_from(PR)
+    out["front_contact"] = sm.Matrix([pf.dot(N.x), pf.dot(N.y)]).subs(at0)
+    # replace the functions of time by plain symbols for printing
+    plain_q = sm.symbols("roll pitch steer", real=True)
+    plain_u = sm.symbols("u1:9", real=True)
+    rep = {roll: plain_q[0], pitch: plain_q[1], steer: plain_q[2]}
+    rep.update(dict(zip(u, plain_u, strict=True)))
+    return {k: sm.Matrix(v).xreplace(rep) for k, v in out.items()}, plain_q, plain_u
+
+
+def generated_source() -> str:  # pragma: no cover - exercised by the slow regeneration test
+    """The text of ``_generated/whipple.py`` (derivation plus common-subexpression printing)."""
+    import sympy as sm
+    from sympy.printing.numpy import NumPyPrinter
+
+    exprs, plain_q, plain_u = _derive()
+    names = list(exprs)
+    flat = []
+    shapes = {}
+    for k in names:
+        m = exprs[k]
+        shapes[k] = m.shape
+        flat.extend(list(m))
+    subs, reduced = sm.cse(flat, symbols=sm.numbered_symbols("x"), optimizations="basic")
+    printer = NumPyPrinter({"fully_qualified_modules": False, "allow_unknown_functions": False})
+    lines = [
+        "# ruff: noqa",
+        '"""Generated by singletrack.dynamics.derive from a sympy.physics.mechanics derivation:',
+        "do not edit; regenerate with ``python -m singletrack.dynamics.derive``.",
+        "",
+        "Kinematics of the no-slip (Carvallo-Whipple) vehicle with toroidal tyres, benchmark",
+        "axes (z down), vectors in yaw-frame components. Arguments broadcast: ``q`` (..., 3)",
+        "(roll, pitch, steer), ``u`` (..., 8) speeds, ``p`` a mapping of parameters.",
+        '"""',
+        "",
+        "import numpy as np",
+        "from numpy import cos, sin, sqrt  # noqa: F401",
+        "",
+        f"NAMES = {tuple(names)!r}",
+        f"SHAPES = {shapes!r}",
+        "",
+        "",
+        "def evaluate(q, u, p):",
+        '    """Every generated quantity by name, broadcast over the leading axes."""',
+        "    roll, pitch, steer = q[..., 0], q[..., 1], q[..., 2]",
+    ]
+    lines += [f"    u{i + 1} = u[..., {i}]" for i in range(8)]
+    lines += [f"    {n} = p[{n!r}]" for n in PARAMS]
+    lines.append("    shape = np.broadcast_shapes(roll.shape, u1.shape, *(np.shape(p[k]) for k in p))")
+    for sym, e in subs:
+        lines.append(f"    {sym} = {printer.doprint(e)}")
+    lines.append("    out = {}")
+    i = 0
+    for k in names:
+        rows, cols = shapes[k]
+        entries = []
+        for _ in range(rows * cols):
+            e = reduced[i]
+            i += 1
+            entries.append(printer.doprint(e))
+        lines.append(f"    out[{k!r}] = _pack([{', '.join(entries)}], {rows}, {cols}, shape)")
+    lines.append("    return out")
+    lines += [
+        "",
+        "",
+        "def _pack(entries, rows, cols, shape):",
+        "    dtype = np.result_type(*entries)",
+        "    out = np.empty((*shape, rows, cols), dtype=dtype)",
+        "    for k, e in enumerate(entries):",
+        "        out[..., k // cols, k % cols] = e",
+        "    return out",
+        "",
+    ]
+    text = "\n".join(lines)
+    return text.replace("numpy.", "np.")
+
+
+def generate(path: Path = GENERATED_PATH) -> Path:  # pragma: no cover
+    path.write_text(generated_source(), encoding="utf-8")
+    return path
+
+
+if __name__ == "__main__":  # pragma: no cover
+    print(generate(Path(sys.argv[1]) if len(sys.argv) > 1 else GENERATED_PATH))

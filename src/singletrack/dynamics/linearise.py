@@ -1,0 +1,203 @@
+"""Equilibria of the no-slip model and its linearisation about them (complex-step Jacobians).
+
+The reduced state is ``z = (roll, steer, roll_rate, steer_rate, rear_rate)`` (benchmark signs,
+rad and rad/s); the pitch follows from the front contact constraint and the other coordinates
+(position, yaw, wheel angles) are ignorable. Equilibria: straight running (every coordinate zero,
+rear wheel rate -v/rR) and steady turns (roll given; steer, steer torque and the drive torque
+that holds the speed solved with Newton's method).
+
+Jacobians: complex step, df/dz_j = Im f(z + i h e_j) / h with h = 1e-30, which has no
+subtractive cancellation: its truncation error is of order h^2 |f'''|, far below round-off, so the
+linearisation is exact to round-off (the error estimate reported is the difference with a
+second step size, 1e-20).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any
+
+import numpy as np
+
+from singletrack.dynamics.whipple import WhippleModel
+
+__all__ = [
+    "Equilibrium",
+    "benchmark_matrices_nonlinear",
+    "linearise",
+    "reduced_derivative",
+    "steady_turn",
+    "straight_running",
+]
+
+_H = 1e-30
+
+
+def reduced_derivative(model: WhippleModel, z: np.ndarray, torques: np.ndarray,
+                       pitch_guess: Any = 0.0) -> np.ndarray:  # fmt: skip
+    """dz/dt for the reduced state ``z`` (..., 5) under ``torques`` (..., 3) = (steer, drive,
+    roll) torques in benchmark signs (drive positive propulsive)."""
+    z = np.asarray(z)
+    torques = np.asarray(torques)
+    roll, steer = z[..., 0], z[..., 1]
+    pitch = model.pitch(roll, steer, pitch_guess)
+    q = np.stack(np.broadcast_arrays(roll, pitch, steer), -1)
+    ui = np.stack([z[..., 2], z[..., 4], z[..., 3]], -1)
+    u = model.dependent_speeds(q, ui)
+    du, _ = model.accelerations(q, u, torques[..., 0], torques[..., 1], torques[..., 2])
+    return np.stack([z[..., 2], z[..., 3], du[..., 3], du[..., 6], du[..., 5]], -1)
+
+
+def linearise(model: WhippleModel, z0: np.ndarray, torques0: np.ndarray,
+              h: float = _H) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # fmt: skip
+    """A (..., 5, 5) and B (..., 5, 3) of dz/dt about (z0, torques0), and an error estimate of A.
+
+    Every column comes from one complex-step evaluation; all columns and all points in one
+    vectorised call.
+    """
+    z0 = np.asarray(z0, float)
+    t0 = np.asarray(torques0, float)
+    lead = np.broadcast_shapes(z0.shape[:-1], t0.shape[:-1])
+    z0, t0 = np.broadcast_to(z0, (*lead, 5)), np.broadcast_to(t0, (*lead, 3))
+    eye = np.eye(8)
+    # stack of perturbations: 5 state columns then 3 input columns
+    zs = np.repeat(z0[..., None, :], 8, -2).astype(complex)
+    ts = np.repeat(t0[..., None, :], 8, -2).astype(complex)
+
+    def columns(step: float) -> np.ndarray:
+        zz = zs + 1j * step * eye[:, :5]
+        tt = ts + 1j * step * eye[:, 5:]
+        f = reduced_derivative(model, zz, tt)
+        return np.swapaxes(f.imag / step, -1, -2)  # (..., 5, 8)
+
+    J = columns(h)
+    J2 = columns(1e-20)
+    err = np.max(np.abs(J - J2), axis=(-1, -2))
+    return J[..., :5], J[..., 5:], err
+
+
+@dataclasses.dataclass(frozen=True)
+class Equilibrium:
+    """Steady states (arrays of one shape): reduced state ``z`` (..., 5), the torques that hold
+    them (..., 3) and the pitch; benchmark signs inside. ``residual`` is max |dz/dt|."""
+
+    z: np.ndarray
+    torques: np.ndarray
+    pitch: np.ndarray
+    speed: np.ndarray
+    residual: np.ndarray
+    status: np.ndarray
+    reason: np.ndarray
+
+
+def straight_running(model: WhippleModel, speeds: Any) -> Equilibrium:
+    """Upright straight running at rear-contact speeds ``speeds`` (m/s; negative: backwards)."""
+    v = np.asarray(speeds, float)
+    shape = np.broadcast_shapes(v.shape, np.shape(model.p["rR"]))
+    z = np.zeros((*shape, 5))
+    z[..., 4] = -v / model.p["rR"]
+    torques = np.zeros((*shape, 3))
+    res = np.max(np.abs(reduced_derivative(model, z, torques)), -1)
+    return Equilibrium(z, torques, np.zeros(shape), np.broadcast_to(v, shape), res,
+                       np.full(shape, "ok", dtype=object), np.full(shape, "", dtype=object))  # fmt: skip
+
+
+def _contact_speed_per_rate(model: WhippleModel, roll: np.ndarray, steer: np.ndarray,
+                            pitch: np.ndarray) -> np.ndarray:  # fmt: skip
+    q = np.stack(np.broadcast_arrays(roll, pitch, steer), -1)
+    ui = np.zeros_like(q)
+    ui[..., 1] = 1.0
+    u = model.dependent_speeds(q, ui)
+    return np.hypot(u[..., 0], u[..., 1])
+
+
+def steady_turn(model: WhippleModel, speeds: Any, roll: Any, tol: float = 1e-12,
+                max_iter: int = 40) -> Equilibrium:  # fmt: skip
+    """Steady turns at rear-contact speed ``speeds`` (m/s) and roll ``roll`` (rad, benchmark =
+    ISO sign: positive leans right), with the steer torque and the drive torque that hold them.
+
+    Newton's method on (steer, steer torque, drive torque) with complex-step Jacobians, from the
+    linear model's static relation, with continuation in roll where it fails.
+    """
+    v, phi = np.broadcast_arrays(np.asarray(speeds, float), np.asarray(roll, float))
+    v, phi = v.copy(), phi.copy()
+    # initial guess from the linearisation about straight running
+    Ms = benchmark_matrices_nonlinear(model)
+    g = np.asarray(model.p["g"], float)
+    K = g[..., None, None] * Ms["K0"] + (v**2)[..., None, None] * Ms["K2"]
+    delta0 = -K[..., 0, 0] * phi / K[..., 0, 1]
+    y = np.stack([delta0, K[..., 1, 0] * phi + K[..., 1, 1] * delta0, 0 * phi], -1)
+    status = np.full(v.shape, "ok", dtype=object)
+    reason = np.full(v.shape, "", dtype=object)
+    y, res, ok = _newton_turn(model, v, phi, y, tol, max_iter)
+    if not np.all(ok):
+        # continuation from a tenth of the roll
+        bad = ~ok
+        yb = y[bad] * 0 + np.stack([delta0[bad] * 0.1, (K[..., 1, 0] * phi + K[..., 1, 1] * delta0)[bad] * 0.1,
+                                    0 * phi[bad]], -1)  # fmt: skip
+        okb = np.ones(bad.sum(), bool)
+        for frac in np.linspace(0.1, 1.0, 10):
+            yb, resb, okb = _newton_turn(model, v[bad], phi[bad] * frac, yb, tol, max_iter)
+        y[bad], res[bad], ok[bad] = yb, resb, okb
+    status[~ok] = "not-converged"
+    reason[~ok] = "Newton's method found no steady turn at this speed and roll"
+    z, torques, pitch = _turn_state(model, v, phi, y)
+    return Equilibrium(z, torques, pitch, v, res, status, reason)
+
+
+def _turn_state(model: WhippleModel, v: Any, phi: Any, y: np.ndarray) -> tuple[Any, Any, Any]:
+    delta = y[..., 0]
+    pitch = model.pitch(phi, delta)
+    rate = -v / _contact_speed_per_rate(model, phi, delta, pitch)
+    z = np.stack(np.broadcast_arrays(phi, delta, 0 * phi, 0 * phi, rate), -1)
+    torques = np.stack([y[..., 1], y[..., 2], 0 * y[..., 2]], -1)
+    return z, torques, pitch
+
+
+def _newton_turn(model: WhippleModel, v: np.ndarray, phi: np.ndarray, y: np.ndarray, tol: float,
+                 max_iter: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # fmt: skip
+    def residual(yy: np.ndarray) -> np.ndarray:
+        z, torques, pitch = _turn_state(model, v[..., None] if yy.ndim > y.ndim else v,
+                                        phi[..., None] if yy.ndim > y.ndim else phi, yy)  # fmt: skip
+        f = reduced_derivative(model, z, torques)
+        return f[..., 2:]
+
+    scale = 1.0 + np.abs(v)
+    res = np.full(v.shape, np.inf)
+    for _ in range(max_iter):
+        yy = y[..., None, :] + 1j * _H * np.eye(3)
+        f = residual(yy)
+        r = f.real[..., 0, :]
+        J = np.swapaxes(f.imag / _H, -1, -2)
+        res = np.max(np.abs(r), -1) / scale
+        if np.all(res < tol):
+            break
+        step = np.linalg.solve(J, -r[..., None])[..., 0]
+        y = y + step
+    ok = np.isfinite(res) & (res < 1e3 * tol)
+    return y, res, ok
+
+
+def benchmark_matrices_nonlinear(model: WhippleModel) -> dict[str, np.ndarray]:
+    """M, C1, K0, K2 of Meijaard et al. (2007) Eq. (5.3) from the nonlinear model.
+
+    M is Kane's reduced mass matrix at upright (roll and steer rows); the others from the
+    complex-step linearisation about straight running: with A's acceleration rows
+    ``-M^-1 [g K0 + v^2 K2, v C1]``, K0 comes from g = 1 at v = 0, K2 from g = 0 at v = 1 and C1
+    from v = 1. Benchmark signs (the published matrices' own).
+    """
+    rR = np.asarray(model.p["rR"], float)
+    shape = rR.shape
+    q = np.zeros((*shape, 3))
+    u = model.dependent_speeds(q, np.zeros((*shape, 3)))
+    Mr = model.reduced_mass_matrix(q, u)[..., [0, 2], :][..., :, [0, 2]]
+
+    def rows(g: float, v: float) -> np.ndarray:
+        m = dataclasses.replace(model, p={**model.p, "g": np.full(shape, g)})
+        eq = straight_running(m, np.full(shape, v))
+        A, _, _ = linearise(m, eq.z, eq.torques)
+        return -np.einsum("...ij,...jk->...ik", Mr, A[..., 2:4, :4])
+
+    K0 = rows(1.0, 0.0)[..., :2]
+    r1 = rows(0.0, 1.0)
+    return {"M": Mr, "C1": r1[..., 2:], "K0": K0, "K2": r1[..., :2]}

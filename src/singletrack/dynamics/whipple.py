@@ -1,0 +1,299 @@
+"""The nonlinear no-slip (Carvallo-Whipple) equations of motion with toroidal tyres.
+
+Model: the benchmark's four rigid bodies (Meijaard et al. 2007): rear wheel R, rear frame B
+(with the rigid rider; an upper body, if the vehicle has one, is merged into B), front frame H,
+front wheel F; toroidal tyres of crown radius rho (0 = knife edge, the benchmark) rolling
+without slip on flat level ground. Inputs: steer torque (between B and H about the steer axis),
+drive torque (between B and R about the rear axle) and a roll torque on B about the ground's
+longitudinal axis (the benchmark's T_phi).
+
+Derivation (Kane's method): the kinematics -- every body's velocity and angular-velocity
+Jacobians in all eight speeds, their velocity-product accelerations, the five no-slip velocity
+constraints and their time derivative -- are derived once with ``sympy.physics.mechanics``
+(:mod:`singletrack.dynamics.derive`) and committed as generated numpy code
+(``_generated/whipple.py``). Here Kane's equations are assembled numerically and vectorised
+over any leading axes: the generalised inertia matrix ``M = sum m J^T J + G^T I G`` and
+generalised forces ``F = sum J^T (m g e_z - m a) + G^T (T - I alpha - omega x I omega)`` over
+the eight speeds, and the constraints ``A u = 0`` enforced at acceleration level,
+
+    [M  A^T] [du/dt ]   [  F ]
+    [A   0 ] [ -lam ] = [-dA/dt u],
+
+whose multipliers ``lam`` are the contact forces on the tyres. This is equivalent to Kane's
+equations with the three independent speeds (roll rate, rear wheel rate, steer rate).
+
+Axes and signs. Inside, the benchmark's axes (x forward, y right, **z down**): the coordinates
+are q = (x, y, yaw, roll, pitch, rear_angle, steer, front_angle) in benchmark signs. Everything
+that leaves :mod:`singletrack.dynamics` is ISO 8855 (x forward, y left, z up). The two frames
+differ by a half turn about x, so the conversion (:func:`to_iso` here, used everywhere) is:
+x-components and angles/rates/torques about x keep their sign (roll, roll rate, roll torque:
+positive leans right in both); y- and z-components and angles/rates/torques about y or z
+change sign (lateral position, yaw, pitch, steer -- ISO positive steers left --, wheel spin --
+ISO positive rolls forward --, steer torque, drive torque).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any
+
+import numpy as np
+
+from singletrack.errors import ParameterError
+from singletrack.vehicles.parameters import BenchmarkParameters
+
+__all__ = [
+    "DEPENDENT",
+    "INDEPENDENT",
+    "SPEED_NAMES",
+    "WhippleModel",
+    "to_iso",
+    "whipple_model",
+]
+
+#: the eight generalised coordinates/speeds, in order (benchmark signs)
+SPEED_NAMES = ("x", "y", "yaw", "roll", "pitch", "rear_angle", "steer", "front_angle")
+#: indices of the independent speeds (roll rate, rear wheel rate, steer rate)
+INDEPENDENT = (3, 5, 6)
+#: indices of the dependent speeds (rear contact velocity, yaw rate, pitch rate, front wheel rate)
+DEPENDENT = (0, 1, 2, 4, 7)
+
+#: bench -> ISO sign of each coordinate of SPEED_NAMES (a half turn about x)
+_ISO_SIGN = {"x": 1.0, "y": -1.0, "yaw": -1.0, "roll": 1.0, "pitch": -1.0, "rear_angle": -1.0,
+             "steer": -1.0, "front_angle": -1.0, "steer_torque": -1.0, "roll_torque": 1.0,
+             "drive_torque": 1.0}  # fmt: skip
+
+
+def to_iso(name: str, value: Any) -> Any:
+    """Convert a benchmark-signed quantity (or its rate) to ISO 8855, or back (an involution).
+
+    ``drive_torque`` is already defined as positive propulsive in both.
+
+    Examples
+    --------
+    >>> to_iso("steer", 0.1), to_iso("roll", 0.1)
+    (-0.1, 0.1)
+    """
+    return _ISO_SIGN[name] * value
+
+
+def _generated() -> Any:
+    from singletrack.dynamics._generated import whipple
+
+    return whipple
+
+
+@dataclasses.dataclass(frozen=True)
+class WhippleModel:
+    """Parameters of the no-slip model (arrays broadcast; benchmark names, z down).
+
+    Make one with :func:`whipple_model`. ``p`` holds the 25 benchmark parameters plus the crown
+    radii ``rhoR``, ``rhoF`` (m).
+    """
+
+    p: dict[str, np.ndarray]
+    name: str = ""
+
+    # ---- kinematics and Kane's equations ------------------------------------------------
+
+    def kinematics(self, q: np.ndarray, u: np.ndarray) -> dict[str, np.ndarray]:
+        """The generated quantities at (roll, pitch, steer) ``q`` (..., 3), speeds ``u`` (..., 8)."""
+        return _generated().evaluate(q, u, self.p)
+
+    def dependent_speeds(self, q: np.ndarray, ui: np.ndarray) -> np.ndarray:
+        """All eight speeds from the independent ones ``ui`` (..., 3) = (roll, rear, steer) rates.
+
+        The rear contact velocity comes out in yaw-frame components.
+        """
+        q, ui = np.broadcast_arrays(np.asarray(q), np.asarray(ui))
+        u = np.zeros((*q.shape[:-1], 8), dtype=np.result_type(q, ui))
+        u[..., list(INDEPENDENT)] = ui
+        A = self.kinematics(q, u)["A"]
+        Ad = A[..., list(DEPENDENT)]
+        Ai = A[..., list(INDEPENDENT)]
+        ud = np.linalg.solve(Ad, -np.einsum("...ij,...j->...i", Ai, ui)[..., None])[..., 0]
+        u[..., list(DEPENDENT)] = ud
+        return u
+
+    def _inertias(self, k: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+        p = self.p
+
+        def tensor(ixx: Any, iyy: Any, izz: Any, ixz: Any) -> np.ndarray:
+            ixx, iyy, izz, ixz = np.broadcast_arrays(*(np.asarray(a, float) for a in (ixx, iyy, izz, ixz)))
+            z = np.zeros_like(ixx)
+            return np.stack([np.stack([ixx, z, ixz], -1), np.stack([z, iyy, z], -1),
+                             np.stack([ixz, z, izz], -1)], -2)  # fmt: skip
+
+        local = {
+            "B": (k["RB"], tensor(p["IBxx"], p["IByy"], p["IBzz"], p["IBxz"])),
+            "H": (k["RH"], tensor(p["IHxx"], p["IHyy"], p["IHzz"], p["IHxz"])),
+            "R": (k["RB"], tensor(p["IRxx"], p["IRyy"], p["IRxx"], 0.0)),
+            "F": (k["RH"], tensor(p["IFxx"], p["IFyy"], p["IFxx"], 0.0)),
+        }
+        return {b: np.einsum("...ij,...jk,...lk->...il", R, I, R) for b, (R, I) in local.items()}
+
+    def equations(self, q: np.ndarray, u: np.ndarray, steer_torque: Any = 0.0, drive_torque: Any = 0.0,
+                  roll_torque: Any = 0.0) -> dict[str, np.ndarray]:  # fmt: skip
+        """Kane's generalised inertia ``M`` (..., 8, 8), forces ``F`` (..., 8), constraints
+        ``A`` (..., 5, 8) and their bias ``Ab`` (..., 5) (benchmark signs for the torques)."""
+        p = self.p
+        k = self.kinematics(q, u)
+        inertia = self._inertias(k)
+        masses = {"B": p["mB"], "H": p["mH"], "R": p["mR"], "F": p["mF"]}
+        g = np.asarray(p["g"], float)
+        lam = np.asarray(p["lam"], float)
+        axis_b = np.stack(np.broadcast_arrays(np.sin(lam), 0 * lam, np.cos(lam)), -1)
+        s = np.einsum("...ij,...j->...i", k["RB"], axis_b)  # steer axis
+        by = k["RB"][..., :, 1]  # rear axle
+        Ts = np.asarray(steer_torque)[..., None]
+        Td = np.asarray(drive_torque)[..., None]
+        Tr = np.asarray(roll_torque)[..., None]
+        ex = np.array([1.0, 0.0, 0.0])
+        torques = {"B": -Ts * s + Td * by + Tr * ex, "H": Ts * s, "R": -Td * by, "F": 0.0 * s}
+        M = 0.0
+        F = 0.0
+        for b in "BHRF":
+            J, G = k[f"J{b}"], k[f"G{b}"]
+            m = np.asarray(masses[b], float)[..., None, None]
+            I = inertia[b]
+            om = np.einsum("...ij,...j->...i", G, u)
+            Iom = np.einsum("...ij,...j->...i", I, om)
+            force = m[..., 0] * (g[..., None] * np.array([0.0, 0.0, 1.0]) - k[f"a{b}"][..., 0])
+            moment = (torques[b] - np.einsum("...ij,...j->...i", I, k[f"al{b}"][..., 0])
+                      - np.cross(om, Iom))  # fmt: skip
+            M = M + m * np.einsum("...ki,...kj->...ij", J, J) + np.einsum("...ki,...kl,...lj->...ij", G, I, G)
+            F = F + np.einsum("...ki,...k->...i", J, force) + np.einsum("...ki,...k->...i", G, moment)
+        return {"M": M, "F": F, "A": k["A"], "Ab": k["Ab"][..., 0], "kin": k}
+
+    def accelerations(self, q: np.ndarray, u: np.ndarray, steer_torque: Any = 0.0,
+                      drive_torque: Any = 0.0, roll_torque: Any = 0.0) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+        """(du/dt (..., 8), contact forces on the tyres (..., 5): rear x, y, front x, y, z;
+        yaw-frame components, benchmark signs) at a state with consistent speeds ``u``."""
+        e = self.equations(q, u, steer_torque, drive_torque, roll_torque)
+        M = e["M"]
+        shape = np.broadcast_shapes(M.shape[:-2], e["A"].shape[:-2])
+        K = np.zeros((*shape, 13, 13), dtype=np.result_type(M, e["A"]))
+        K[..., :8, :8] = M
+        K[..., :8, 8:] = np.swapaxes(e["A"], -1, -2)
+        K[..., 8:, :8] = e["A"]
+        Fb = np.broadcast_to(e["F"], (*shape, 8))
+        Abb = np.broadcast_to(e["Ab"], (*shape, 5))
+        rhs = np.concatenate([Fb, -Abb], -1)
+        sol = np.linalg.solve(K, rhs[..., None])[..., 0]
+        return sol[..., :8], -sol[..., 8:]
+
+    def reduced_mass_matrix(self, q: np.ndarray, u: np.ndarray) -> np.ndarray:
+        """Kane's mass matrix in the independent speeds, T^T M T (..., 3, 3)."""
+        e = self.equations(q, u)
+        A = e["A"]
+        T = np.zeros((*A.shape[:-2], 8, 3), dtype=A.dtype)
+        T[..., list(INDEPENDENT), :] = np.eye(3)
+        T[..., list(DEPENDENT), :] = -np.linalg.solve(A[..., list(DEPENDENT)], A[..., list(INDEPENDENT)])
+        return np.einsum("...ki,...kl,...lj->...ij", T, e["M"], T)
+
+    # ---- configuration --------------------------------------------------------------------
+
+    def pitch(self, roll: Any, steer: Any, guess: Any = 0.0, tol: float = 1e-14, max_iter: int = 30) -> np.ndarray:
+        """The rear frame's pitch (rad, benchmark sign) that puts the front tyre on the ground.
+
+        Newton's method, vectorised; works in complex arithmetic too (for complex-step
+        derivatives).
+        """
+        roll, steer, theta = np.broadcast_arrays(np.asarray(roll), np.asarray(steer), np.asarray(guess))
+        theta = theta.astype(np.result_type(roll, steer, theta, float)).copy()
+        u = np.zeros((*theta.shape, 8))
+        for _ in range(max_iter):
+            q = np.stack([roll, theta, steer], -1)
+            k = self.kinematics(q, u)
+            step = k["hol"][..., 0, 0] / k["hol_pitch"][..., 0, 0]
+            theta = theta - step
+            if np.all(np.abs(step) < tol):
+                break
+        else:  # pragma: no cover - the constraint is smooth and well conditioned
+            from singletrack.errors import ConvergenceError
+
+            raise ConvergenceError(f"{self.name}: the front contact constraint did not converge in "
+                                   f"{max_iter} Newton steps")  # fmt: skip
+        # one more step for round-off (and the complex-step derivative)
+        q = np.stack([roll, theta, steer], -1)
+        k = self.kinematics(q, u)
+        return theta - k["hol"][..., 0, 0] / k["hol_pitch"][..., 0, 0]
+
+    def energy(self, q: np.ndarray, u: np.ndarray) -> dict[str, np.ndarray]:
+        """Kinetic, potential (zero with the mass centres on the ground) and total energy, J."""
+        p = self.p
+        k = self.kinematics(q, u)
+        inertia = self._inertias(k)
+        masses = {"B": p["mB"], "H": p["mH"], "R": p["mR"], "F": p["mF"]}
+        T = 0.0
+        V = 0.0
+        for b in "BHRF":
+            v = np.einsum("...ij,...j->...i", k[f"J{b}"], u)
+            om = np.einsum("...ij,...j->...i", k[f"G{b}"], u)
+            T = T + 0.5 * masses[b] * np.sum(v * v, -1) + 0.5 * np.einsum("...i,...ij,...j->...", om, inertia[b], om)
+            V = V - masses[b] * p["g"] * k[f"z{b}"][..., 0, 0]
+        return {"kinetic": T, "potential": V, "total": T + V}
+
+    def contact_normal_loads(self, q: np.ndarray, u: np.ndarray, du: np.ndarray,
+                             forces: np.ndarray) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+        """Rear and front normal loads (N, positive pressing into the ground).
+
+        The front one is the multiplier of the front vertical constraint; the rear one closes the
+        vertical momentum balance of the whole vehicle (its vertical constraint is implicit).
+        """
+        p = self.p
+        k = self.kinematics(q, u)
+        masses = {"B": p["mB"], "H": p["mH"], "R": p["mR"], "F": p["mF"]}
+        total = 0.0
+        for b in "BHRF":
+            az = np.einsum("...j,...j->...", k[f"J{b}"][..., 2, :], du) + k[f"a{b}"][..., 2, 0]
+            total = total + masses[b] * (p["g"] - az)
+        front = -forces[..., 4]  # the ground pushes up (-z) on the tyre
+        return total - front, front
+
+
+def whipple_model(vehicle: Any, **overrides: Any) -> WhippleModel:
+    """The no-slip model of a vehicle: a :class:`BenchmarkParameters`, a
+    :class:`~singletrack.vehicles.cornering.CorneringVehicle` (crown radii kept, an upper body
+    merged into the rear frame) or a name understood by ``load_cornering_vehicle``.
+
+    ``overrides`` replace any of the 25 benchmark parameters or ``rhoR``/``rhoF`` (arrays
+    broadcast).
+
+    Examples
+    --------
+    >>> m = whipple_model("benchmark")
+    >>> float(m.p["w"]), float(m.p["rhoF"])
+    (1.02, 0.0)
+    """
+    from singletrack.vehicles.cornering import CorneringVehicle, load_cornering_vehicle
+
+    if isinstance(vehicle, str):
+        vehicle = load_cornering_vehicle(vehicle)
+    if isinstance(vehicle, CorneringVehicle):
+        bike = vehicle.rigid_bicycle()
+        rho = {"rhoR": vehicle.rear_crown_radius, "rhoF": vehicle.front_crown_radius}
+        name = vehicle.name
+    elif isinstance(vehicle, BenchmarkParameters):
+        bike = vehicle
+        rho = {"rhoR": 0.0, "rhoF": 0.0}
+        name = vehicle.name
+    else:
+        raise ParameterError(f"whipple_model: vehicle {vehicle!r}: expected a BenchmarkParameters, "
+                             "a CorneringVehicle or a vehicle name")  # fmt: skip
+    rho_over = {key: np.asarray(overrides.pop(key), float) for key in ("rhoR", "rhoF") if key in overrides}
+    p: dict[str, np.ndarray] = dict(bike.with_overrides(**overrides))
+    if bike.waived and "point_bodies" in bike.waived:
+        raise ParameterError(f"{name}: a point-mass model with wheels of zero radius (e.g. the "
+                             "two-mass-skate) cannot roll on wheels: the nonlinear no-slip model "
+                             "needs rR, rF > 0 and positive masses")  # fmt: skip
+    for key in ("rR", "rF"):
+        if np.any(p[key] <= 0):
+            raise ParameterError(f"{name}: {key} = {p[key]}: the nonlinear model needs wheels of "
+                                 "positive radius")  # fmt: skip
+    for key, value in rho.items():
+        p[key] = np.asarray(rho_over.get(key, value), float)
+        radius = p["rR" if key == "rhoR" else "rF"]
+        if np.any((p[key] < 0) | (p[key] >= radius)):
+            raise ParameterError(f"{name}: {key} = {p[key]}: expected 0 <= crown radius < wheel radius")
+    return WhippleModel(p=p, name=name)
