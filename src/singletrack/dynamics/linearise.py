@@ -67,7 +67,7 @@ def linearise(model: WhippleModel, z0: np.ndarray, torques0: np.ndarray,
     def columns(step: float) -> np.ndarray:
         zz = zs + 1j * step * eye[:, :5]
         tt = ts + 1j * step * eye[:, 5:]
-        f = reduced_derivative(model, zz, tt)
+        f = reduced_derivative(model.expanded(), zz, tt)
         return np.swapaxes(f.imag / step, -1, -2)  # (..., 5, 8)
 
     J = columns(h)
@@ -108,7 +108,7 @@ def _contact_speed_per_rate(model: WhippleModel, roll: np.ndarray, steer: np.nda
     ui = np.zeros_like(q)
     ui[..., 1] = 1.0
     u = model.dependent_speeds(q, ui)
-    return np.hypot(u[..., 0], u[..., 1])
+    return np.sqrt(u[..., 0] ** 2 + u[..., 1] ** 2)
 
 
 def steady_turn(model: WhippleModel, speeds: Any, roll: Any, tol: float = 1e-12,
@@ -157,9 +157,9 @@ def _turn_state(model: WhippleModel, v: Any, phi: Any, y: np.ndarray) -> tuple[A
 def _newton_turn(model: WhippleModel, v: np.ndarray, phi: np.ndarray, y: np.ndarray, tol: float,
                  max_iter: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # fmt: skip
     def residual(yy: np.ndarray) -> np.ndarray:
-        z, torques, pitch = _turn_state(model, v[..., None] if yy.ndim > y.ndim else v,
+        z, torques, pitch = _turn_state(model.expanded() if yy.ndim > y.ndim else model, v[..., None] if yy.ndim > y.ndim else v,
                                         phi[..., None] if yy.ndim > y.ndim else phi, yy)  # fmt: skip
-        f = reduced_derivative(model, z, torques)
+        f = reduced_derivative(model.expanded() if yy.ndim > y.ndim else model, z, torques)
         return f[..., 2:]
 
     scale = 1.0 + np.abs(v)

@@ -35,6 +35,8 @@ ISO positive rolls forward --, steer torque, drive torque).
 from __future__ import annotations
 
 import dataclasses
+import functools
+import math
 from typing import Any
 
 import numpy as np
@@ -77,6 +79,61 @@ def to_iso(name: str, value: Any) -> Any:
     return _ISO_SIGN[name] * value
 
 
+@functools.lru_cache(maxsize=4)
+def _offsets(layout: tuple) -> dict[str, tuple[int, int, int]]:
+    out = {}
+    i = 0
+    for key, rows, cols in layout:
+        out[key] = (i, rows, cols)
+        i += rows * cols
+    return out
+
+
+@functools.lru_cache(maxsize=8)
+def _gather(layout: tuple, keys: tuple[str, ...]) -> np.ndarray:
+    """Flat indices that stack the same-shaped entries ``keys`` along a new body axis."""
+    off = _offsets(layout)
+    return np.stack([np.arange(off[k][0], off[k][0] + off[k][1] * off[k][2]).reshape(off[k][1], off[k][2])
+                     for k in keys])  # fmt: skip
+
+
+_STACKED = {"J": ("JB", "JH", "JR", "JF"), "G": ("GB", "GH", "GR", "GF"), "z": ("zB", "zH", "zR", "zF"),
+            "R": ("RB", "RH", "RB", "RH"), "a": ("aB", "aH", "aR", "aF"), "al": ("alB", "alH", "alR", "alF")}
+
+
+def _unflatten(flat: tuple, layout: tuple, shape: tuple[int, ...]) -> dict[str, np.ndarray]:
+    """The generated entries as named arrays, plus the four bodies' stacked as J, G, z, R, a, al
+    (body axis before the matrix axes; order B, H, R, F)."""
+    if shape == ():
+        arr = np.array(flat)
+    else:
+        arr = np.stack([np.broadcast_to(e, shape) for e in flat], -1)
+    off = _offsets(layout)
+    out = {key: arr[..., i : i + rows * cols].reshape(*shape, rows, cols) for key, (i, rows, cols) in off.items()}
+    for name, keys in _STACKED.items():
+        if keys[0] in off:
+            out[name] = arr[..., _gather(layout, keys)]
+    return out
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
+
+
+def _unflatten_bias(model: WhippleModel, gen: Any, q: np.ndarray, u: np.ndarray) -> dict[str, np.ndarray]:
+    params = [model.p[k] for k in gen.PARAMS]
+    if q.ndim == 1 and u.ndim == 1 and model._scalar and not (np.iscomplexobj(q) or np.iscomplexobj(u)):
+        flat = gen.bias(*(float(x) for x in q), *(float(x) for x in u), *(float(x) for x in params),
+                        math.sin, math.cos, math.sqrt)  # fmt: skip
+        return _unflatten(flat, gen.BIAS_LAYOUT, ())
+    qs = [q[..., i] for i in range(3)]
+    us = [u[..., i] for i in range(8)]
+    shape = np.broadcast_shapes(q.shape[:-1], u.shape[:-1], *(np.shape(x) for x in params))
+    return _unflatten(gen.bias(*qs, *us, *params, np.sin, np.cos, np.sqrt), gen.BIAS_LAYOUT, shape)
+
+
 def _generated() -> Any:
     from singletrack.dynamics._generated import whipple
 
@@ -96,26 +153,55 @@ class WhippleModel:
 
     # ---- kinematics and Kane's equations ------------------------------------------------
 
-    def kinematics(self, q: np.ndarray, u: np.ndarray) -> dict[str, np.ndarray]:
-        """The generated quantities at (roll, pitch, steer) ``q`` (..., 3), speeds ``u`` (..., 8)."""
-        return _generated().evaluate(q, u, self.p)
+    def kinematics(self, q: np.ndarray, u: np.ndarray | None = None) -> dict[str, np.ndarray]:
+        """The generated quantities at (roll, pitch, steer) ``q`` (..., 3) and, if given, the
+        velocity-product terms at speeds ``u`` (..., 8)."""
+        gen = _generated()
+        q = np.asarray(q)
+        params = [self.p[k] for k in gen.PARAMS]
+        scalar = q.ndim == 1 and not np.iscomplexobj(q) and self._scalar
+        if scalar:
+            args = [float(x) for x in q]
+            params = [float(x) for x in params]
+            out = _unflatten(gen.geometry(*args, *params, math.sin, math.cos, math.sqrt),
+                             gen.GEOMETRY_LAYOUT, ())  # fmt: skip
+            if u is not None:
+                uu = [float(x) for x in u]
+                out.update(_unflatten(gen.bias(*args, *uu, *params, math.sin, math.cos, math.sqrt),
+                                      gen.BIAS_LAYOUT, ()))  # fmt: skip
+            return out
+        qs = [q[..., i] for i in range(3)]
+        shape = np.broadcast_shapes(q.shape[:-1], *(np.shape(x) for x in params))
+        out = _unflatten(gen.geometry(*qs, *params, np.sin, np.cos, np.sqrt), gen.GEOMETRY_LAYOUT, shape)
+        if u is not None:
+            u = np.asarray(u)
+            us = [u[..., i] for i in range(8)]
+            shape = np.broadcast_shapes(shape, u.shape[:-1])
+            out.update(_unflatten(gen.bias(*qs, *us, *params, np.sin, np.cos, np.sqrt), gen.BIAS_LAYOUT,
+                                  shape))  # fmt: skip
+        return out
 
-    def dependent_speeds(self, q: np.ndarray, ui: np.ndarray) -> np.ndarray:
+    @functools.cached_property
+    def _scalar(self) -> bool:
+        return all(np.ndim(v) == 0 for v in self.p.values())
+
+    def dependent_speeds(self, q: np.ndarray, ui: np.ndarray, geometry: dict | None = None) -> np.ndarray:
         """All eight speeds from the independent ones ``ui`` (..., 3) = (roll, rear, steer) rates.
 
         The rear contact velocity comes out in yaw-frame components.
         """
-        q, ui = np.broadcast_arrays(np.asarray(q), np.asarray(ui))
-        u = np.zeros((*q.shape[:-1], 8), dtype=np.result_type(q, ui))
+        q, ui = np.asarray(q), np.asarray(ui)
+        A = (geometry or self.kinematics(q))["A"]
+        shape = np.broadcast_shapes(A.shape[:-2], ui.shape[:-1])
+        u = np.zeros((*shape, 8), dtype=np.result_type(A, ui))
         u[..., list(INDEPENDENT)] = ui
-        A = self.kinematics(q, u)["A"]
         Ad = A[..., list(DEPENDENT)]
         Ai = A[..., list(INDEPENDENT)]
-        ud = np.linalg.solve(Ad, -np.einsum("...ij,...j->...i", Ai, ui)[..., None])[..., 0]
-        u[..., list(DEPENDENT)] = ud
+        u[..., list(DEPENDENT)] = np.linalg.solve(Ad, -(Ai @ ui[..., None]))[..., 0]
         return u
 
-    def _inertias(self, k: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    @functools.cached_property
+    def _local_inertias(self) -> dict[str, np.ndarray]:
         p = self.p
 
         def tensor(ixx: Any, iyy: Any, izz: Any, ixz: Any) -> np.ndarray:
@@ -124,61 +210,81 @@ class WhippleModel:
             return np.stack([np.stack([ixx, z, ixz], -1), np.stack([z, iyy, z], -1),
                              np.stack([ixz, z, izz], -1)], -2)  # fmt: skip
 
-        local = {
-            "B": (k["RB"], tensor(p["IBxx"], p["IByy"], p["IBzz"], p["IBxz"])),
-            "H": (k["RH"], tensor(p["IHxx"], p["IHyy"], p["IHzz"], p["IHxz"])),
-            "R": (k["RB"], tensor(p["IRxx"], p["IRyy"], p["IRxx"], 0.0)),
-            "F": (k["RH"], tensor(p["IFxx"], p["IFyy"], p["IFxx"], 0.0)),
-        }
-        return {b: np.einsum("...ij,...jk,...lk->...il", R, I, R) for b, (R, I) in local.items()}
+        return {"B": tensor(p["IBxx"], p["IByy"], p["IBzz"], p["IBxz"]),
+                "H": tensor(p["IHxx"], p["IHyy"], p["IHzz"], p["IHxz"]),
+                "R": tensor(p["IRxx"], p["IRyy"], p["IRxx"], 0.0),
+                "F": tensor(p["IFxx"], p["IFyy"], p["IFxx"], 0.0)}  # fmt: skip
+
+    def _inertias(self, k: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+        local = self._local_inertias
+        frame = {"B": k["RB"], "H": k["RH"], "R": k["RB"], "F": k["RH"]}
+        return {b: frame[b] @ local[b] @ np.swapaxes(frame[b], -1, -2) for b in "BHRF"}
+
+    @functools.cached_property
+    def _masses(self) -> dict[str, np.ndarray]:
+        return {b: np.asarray(self.p[f"m{b}"], float) for b in "BHRF"}
+
+    @functools.cached_property
+    def _stacked_constants(self) -> tuple[np.ndarray, np.ndarray]:
+        local = self._local_inertias
+        masses = np.stack([self._masses[b] for b in "BHRF"], -1)
+        return np.stack([local[b] for b in "BHRF"], -3), masses
 
     def equations(self, q: np.ndarray, u: np.ndarray, steer_torque: Any = 0.0, drive_torque: Any = 0.0,
-                  roll_torque: Any = 0.0) -> dict[str, np.ndarray]:  # fmt: skip
+                  roll_torque: Any = 0.0, geometry: dict | None = None) -> dict[str, np.ndarray]:  # fmt: skip
         """Kane's generalised inertia ``M`` (..., 8, 8), forces ``F`` (..., 8), constraints
         ``A`` (..., 5, 8) and their bias ``Ab`` (..., 5) (benchmark signs for the torques)."""
         p = self.p
-        k = self.kinematics(q, u)
-        inertia = self._inertias(k)
-        masses = {"B": p["mB"], "H": p["mH"], "R": p["mR"], "F": p["mF"]}
-        g = np.asarray(p["g"], float)
+        q, u = np.asarray(q), np.asarray(u)
+        k = dict(geometry or self.kinematics(q))
+        k.update(_unflatten_bias(self, _generated(), q, u))
+        Iloc, m = self._stacked_constants  # (..., 4, 3, 3), (..., 4)
+        R = k["R"]
+        I = R @ Iloc @ np.swapaxes(R, -1, -2)
+        g = np.asarray(p["g"], float)[..., None, None]
         lam = np.asarray(p["lam"], float)
         axis_b = np.stack(np.broadcast_arrays(np.sin(lam), 0 * lam, np.cos(lam)), -1)
-        s = np.einsum("...ij,...j->...i", k["RB"], axis_b)  # steer axis
-        by = k["RB"][..., :, 1]  # rear axle
+        RB = k["RB"]
+        s = (RB @ axis_b[..., None])[..., 0]  # steer axis
+        by = RB[..., :, 1]  # rear axle
         Ts = np.asarray(steer_torque)[..., None]
         Td = np.asarray(drive_torque)[..., None]
         Tr = np.asarray(roll_torque)[..., None]
         ex = np.array([1.0, 0.0, 0.0])
-        torques = {"B": -Ts * s + Td * by + Tr * ex, "H": Ts * s, "R": -Td * by, "F": 0.0 * s}
-        M = 0.0
-        F = 0.0
-        for b in "BHRF":
-            J, G = k[f"J{b}"], k[f"G{b}"]
-            m = np.asarray(masses[b], float)[..., None, None]
-            I = inertia[b]
-            om = np.einsum("...ij,...j->...i", G, u)
-            Iom = np.einsum("...ij,...j->...i", I, om)
-            force = m[..., 0] * (g[..., None] * np.array([0.0, 0.0, 1.0]) - k[f"a{b}"][..., 0])
-            moment = (torques[b] - np.einsum("...ij,...j->...i", I, k[f"al{b}"][..., 0])
-                      - np.cross(om, Iom))  # fmt: skip
-            M = M + m * np.einsum("...ki,...kj->...ij", J, J) + np.einsum("...ki,...kl,...lj->...ij", G, I, G)
-            F = F + np.einsum("...ki,...k->...i", J, force) + np.einsum("...ki,...k->...i", G, moment)
+        tB = -Ts * s + Td * by + Tr * ex
+        tH = Ts * s
+        tR = -Td * by
+        tB, tH, tR = np.broadcast_arrays(tB, tH, tR)
+        torques = np.stack([tB, tH, tR, 0.0 * tR], -2)  # (..., 4, 3)
+        J, G = k["J"], k["G"]
+        Jt, Gt = np.swapaxes(J, -1, -2), np.swapaxes(G, -1, -2)
+        uc = u[..., None, :, None]
+        om = (G @ uc)[..., 0]
+        Iom = (I @ om[..., None])[..., 0]
+        mm = m[..., None]
+        force = mm * (g * np.array([0.0, 0.0, 1.0]) - k["a"][..., 0])
+        moment = torques - (I @ k["al"])[..., 0] - _cross(om, Iom)
+        M = np.sum(mm[..., None] * (Jt @ J) + Gt @ I @ G, -3)
+        F = np.sum((Jt @ force[..., None])[..., 0] + (Gt @ moment[..., None])[..., 0], -2)
         return {"M": M, "F": F, "A": k["A"], "Ab": k["Ab"][..., 0], "kin": k}
 
     def accelerations(self, q: np.ndarray, u: np.ndarray, steer_torque: Any = 0.0,
-                      drive_torque: Any = 0.0, roll_torque: Any = 0.0) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+                      drive_torque: Any = 0.0, roll_torque: Any = 0.0,
+                      geometry: dict | None = None) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
         """(du/dt (..., 8), contact forces on the tyres (..., 5): rear x, y, front x, y, z;
-        yaw-frame components, benchmark signs) at a state with consistent speeds ``u``."""
-        e = self.equations(q, u, steer_torque, drive_torque, roll_torque)
-        M = e["M"]
-        shape = np.broadcast_shapes(M.shape[:-2], e["A"].shape[:-2])
-        K = np.zeros((*shape, 13, 13), dtype=np.result_type(M, e["A"]))
+        yaw-frame components, benchmark signs) at a state with consistent speeds ``u``.
+
+        The drive torque (on the rear wheel about its axle, reacted by the rear frame) is
+        positive propulsive; steer and roll torques in benchmark signs.
+        """
+        e = self.equations(q, u, steer_torque, drive_torque, roll_torque, geometry)
+        M, A = e["M"], e["A"]
+        shape = np.broadcast_shapes(M.shape[:-2], A.shape[:-2])
+        K = np.zeros((*shape, 13, 13), dtype=np.result_type(M, A))
         K[..., :8, :8] = M
-        K[..., :8, 8:] = np.swapaxes(e["A"], -1, -2)
-        K[..., 8:, :8] = e["A"]
-        Fb = np.broadcast_to(e["F"], (*shape, 8))
-        Abb = np.broadcast_to(e["Ab"], (*shape, 5))
-        rhs = np.concatenate([Fb, -Abb], -1)
+        K[..., :8, 8:] = np.swapaxes(A, -1, -2)
+        K[..., 8:, :8] = A
+        rhs = np.concatenate([np.broadcast_to(e["F"], (*shape, 8)), -np.broadcast_to(e["Ab"], (*shape, 5))], -1)
         sol = np.linalg.solve(K, rhs[..., None])[..., 0]
         return sol[..., :8], -sol[..., 8:]
 
@@ -191,6 +297,14 @@ class WhippleModel:
         T[..., list(DEPENDENT), :] = -np.linalg.solve(A[..., list(DEPENDENT)], A[..., list(INDEPENDENT)])
         return np.einsum("...ki,...kl,...lj->...ij", T, e["M"], T)
 
+    def expanded(self) -> WhippleModel:
+        """The same model with a trailing length-1 axis on every array parameter (to broadcast
+        against an extra axis of states, e.g. a stack of perturbations)."""
+        if self._scalar:
+            return self
+        return WhippleModel({k: np.asarray(v)[..., None] if np.ndim(v) else v for k, v in self.p.items()},
+                            self.name)  # fmt: skip
+
     # ---- configuration --------------------------------------------------------------------
 
     def pitch(self, roll: Any, steer: Any, guess: Any = 0.0, tol: float = 1e-14, max_iter: int = 30) -> np.ndarray:
@@ -201,10 +315,9 @@ class WhippleModel:
         """
         roll, steer, theta = np.broadcast_arrays(np.asarray(roll), np.asarray(steer), np.asarray(guess))
         theta = theta.astype(np.result_type(roll, steer, theta, float)).copy()
-        u = np.zeros((*theta.shape, 8))
         for _ in range(max_iter):
             q = np.stack([roll, theta, steer], -1)
-            k = self.kinematics(q, u)
+            k = self.kinematics(q)
             step = k["hol"][..., 0, 0] / k["hol_pitch"][..., 0, 0]
             theta = theta - step
             if np.all(np.abs(step) < tol):
@@ -216,15 +329,15 @@ class WhippleModel:
                                    f"{max_iter} Newton steps")  # fmt: skip
         # one more step for round-off (and the complex-step derivative)
         q = np.stack([roll, theta, steer], -1)
-        k = self.kinematics(q, u)
+        k = self.kinematics(q)
         return theta - k["hol"][..., 0, 0] / k["hol_pitch"][..., 0, 0]
 
     def energy(self, q: np.ndarray, u: np.ndarray) -> dict[str, np.ndarray]:
         """Kinetic, potential (zero with the mass centres on the ground) and total energy, J."""
         p = self.p
-        k = self.kinematics(q, u)
+        k = self.kinematics(q)
         inertia = self._inertias(k)
-        masses = {"B": p["mB"], "H": p["mH"], "R": p["mR"], "F": p["mF"]}
+        masses = self._masses
         T = 0.0
         V = 0.0
         for b in "BHRF":

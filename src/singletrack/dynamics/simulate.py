@@ -1,0 +1,256 @@
+"""Simulation of the nonlinear no-slip model with ``scipy.integrate.solve_ivp``.
+
+State (benchmark signs inside): x, y of the rear contact, yaw, roll, pitch, rear wheel angle,
+steer, front wheel angle, and the three independent speeds (roll rate, rear wheel rate, steer
+rate); the other speeds follow from the no-slip constraints at every instant. Results leave in
+ISO 8855 signs (x forward, y left, z up; roll positive leaning right, steer positive to the
+left, steer torque positive steering left), with units in every name.
+
+Inputs: a constant steer torque (the trim's, when starting from a steady turn) plus a step or
+a pulse; the drive torque that holds the trim's speed. Events: capsize (|roll| > 80 deg) and loss
+of contact (a normal load reaching zero) stop the run with its ``status``/``reason``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+from singletrack.dynamics.linearise import steady_turn, straight_running
+from singletrack.dynamics.whipple import WhippleModel, whipple_model
+from singletrack.errors import ParameterError
+
+__all__ = ["PERTURBABLE", "SimulationResult", "SteerTorqueInput", "simulate"]
+
+#: what ``perturb`` may change (ISO signs): rad and rad/s
+PERTURBABLE = ("roll", "steer", "roll_rate", "steer_rate")
+CAPSIZE_ROLL = np.radians(80.0)
+
+
+@dataclasses.dataclass(frozen=True)
+class SteerTorqueInput:
+    """A steer-torque history on top of the trim's constant torque (ISO sign: positive steers
+    left; N m): ``kind`` "step" (from ``start``) or "pulse" (from ``start`` for ``duration``)."""
+
+    kind: str = "step"
+    start: float = 0.0
+    amplitude: float = 0.0
+    duration: float = 0.0
+
+    def __post_init__(self) -> None:
+        if self.kind not in ("step", "pulse"):
+            raise ParameterError(f"steer torque input kind {self.kind!r}: expected 'step' or 'pulse'")
+        if self.kind == "pulse" and not self.duration > 0:
+            raise ParameterError(f"steer torque pulse duration {self.duration!r} s: expected > 0")
+
+    def __call__(self, t: float) -> float:
+        if t < self.start:
+            return 0.0
+        if self.kind == "pulse" and t >= self.start + self.duration:
+            return 0.0
+        return self.amplitude
+
+    @classmethod
+    def parse(cls, text: str) -> SteerTorqueInput:
+        """``step:T_START:AMPLITUDE`` or ``pulse:T_START:DURATION:AMPLITUDE`` (s, N m, ISO)."""
+        parts = text.split(":")
+        try:
+            if parts[0] == "step" and len(parts) == 3:
+                return cls("step", float(parts[1]), float(parts[2]))
+            if parts[0] == "pulse" and len(parts) == 4:
+                return cls("pulse", float(parts[1]), float(parts[3]), float(parts[2]))
+        except ValueError:
+            pass
+        raise ParameterError(f"steer torque {text!r}: expected step:T_START_s:AMPLITUDE_Nm or "
+                             "pulse:T_START_s:DURATION_s:AMPLITUDE_Nm")  # fmt: skip
+
+
+@dataclasses.dataclass(frozen=True)
+class SimulationResult:
+    """A simulated motion: ``signals`` maps unit-named columns (ISO signs) to arrays over
+    ``time_s``; ``status`` "ok" or "failed" (``reason`` says why: capsize, loss of contact or
+    the integrator's message); ``event`` names a terminal event, if any, at ``event_time_s``."""
+
+    vehicle: str
+    speed_mps: float
+    initial_roll_deg: float
+    signals: dict[str, np.ndarray]
+    status: str
+    reason: str
+    event: str
+    event_time_s: float
+    nfev: int
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready: the run's settings, status and final values (not the whole history)."""
+        final = {k: float(v[-1]) for k, v in self.signals.items()}
+        return {"vehicle": self.vehicle, "speed_mps": self.speed_mps,
+                "initial_roll_deg": self.initial_roll_deg, "status": self.status,
+                "reason": self.reason, "event": self.event,
+                "event_time_s": self.event_time_s, "samples": int(self.signals["time_s"].size),
+                "final": final, "max_abs_roll_deg": float(np.max(np.abs(self.signals["roll_deg"])))}  # fmt: skip
+
+    def to_dataframe(self) -> Any:
+        import pandas as pd
+
+        return pd.DataFrame(self.signals)
+
+    def to_xarray(self) -> Any:
+        import xarray as xr
+
+        t = self.signals["time_s"]
+        data = {k: ("time_s", v, {"units": _unit(k)}) for k, v in self.signals.items() if k != "time_s"}
+        return xr.Dataset(data, coords={"time_s": ("time_s", t, {"units": "s"})},
+                          attrs={"vehicle": self.vehicle, "speed_mps": self.speed_mps,
+                                 "status": self.status, "reason": self.reason, "event": self.event,
+                                 "convention": "ISO 8855: x forward, y left, z up"})  # fmt: skip
+
+
+def _unit(name: str) -> str:
+    for suffix, unit in (("_deg_per_s", "deg/s"), ("_deg", "deg"), ("_mps", "m/s"), ("_Nm", "N m"),
+                         ("_N", "N"), ("_J", "J"), ("_m", "m"), ("_s", "s")):  # fmt: skip
+        if name.endswith(suffix):
+            return unit
+    return "1"
+
+
+def simulate(vehicle: Any, speed: float, duration: float, roll: float = 0.0,
+             perturb: Mapping[str, float] | None = None, steer_torque: SteerTorqueInput | None = None,
+             dt: float = 0.01, rtol: float = 1e-9, atol: float = 1e-11,
+             method: str = "DOP853") -> SimulationResult:  # fmt: skip
+    """Simulate from straight running (``roll = 0``) or a steady turn at ``roll``.
+
+    Parameters
+    ----------
+    vehicle : name, BenchmarkParameters, CorneringVehicle or WhippleModel
+    speed : float
+        Rear-contact speed, m/s.
+    duration : float
+        Simulated time, s.
+    roll : float
+        Roll of the steady turn to start from, rad (ISO: positive leans right; 0 = upright).
+    perturb : mapping
+        Additions to the initial state, ISO signs: ``roll``, ``steer`` (rad), ``roll_rate``,
+        ``steer_rate`` (rad/s).
+    steer_torque : SteerTorqueInput
+        A step or pulse added to the equilibrium's steer torque.
+    dt : float
+        Output interval, s.
+
+    Examples
+    --------
+    >>> r = simulate("benchmark", 5.0, 1.0, perturb={"roll_rate": 0.1})
+    >>> r.status, round(float(r.signals["roll_rate_deg_per_s"][0]), 4)
+    ('ok', 5.7296)
+    """
+    from scipy.integrate import solve_ivp
+
+    model = vehicle if isinstance(vehicle, WhippleModel) else whipple_model(vehicle)
+    if not (np.isfinite(duration) and duration > 0):
+        raise ParameterError(f"duration = {duration!r} s: expected > 0")
+    if not (np.isfinite(speed) and speed != 0):
+        raise ParameterError(f"speed = {speed!r} m/s: expected a finite, nonzero speed")
+    perturb = dict(perturb or {})
+    bad = sorted(set(perturb) - set(PERTURBABLE))
+    if bad:
+        raise ParameterError(f"perturb {bad}: expected some of {', '.join(PERTURBABLE)}")
+    if roll == 0.0:
+        eq = straight_running(model, speed)
+    else:
+        eq = steady_turn(model, speed, roll)
+        if eq.status != "ok":
+            raise ParameterError(f"{model.name}: no steady turn at {speed} m/s and roll "
+                                 f"{np.degrees(roll):.3g} deg: {eq.reason}")  # fmt: skip
+    z = np.array(eq.z, float)
+    # ISO -> benchmark: roll and roll rate keep their sign, steer and steer rate flip
+    z[0] += perturb.get("roll", 0.0)
+    z[1] -= perturb.get("steer", 0.0)
+    z[2] += perturb.get("roll_rate", 0.0)
+    z[3] -= perturb.get("steer_rate", 0.0)
+    T0 = np.array(eq.torques, float)
+    pitch0 = float(model.pitch(z[0], z[1], float(eq.pitch)))
+    s0 = np.array([0.0, 0.0, 0.0, z[0], pitch0, 0.0, z[1], 0.0, z[2], z[4], z[3]])
+    extra = steer_torque or SteerTorqueInput()
+
+    def torques(t: float) -> tuple[float, float, float]:
+        return (T0[0] - extra(t), T0[1], T0[2])  # ISO steer torque -> benchmark: flip
+
+    def speeds_and_accelerations(t: float, s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray,
+                                                                  np.ndarray]:  # fmt: skip
+        q = s[[3, 4, 6]]
+        geometry = model.kinematics(q)
+        u = model.dependent_speeds(q, s[8:11], geometry)
+        Ts, Td, Tr = torques(t)
+        du, forces = model.accelerations(q, u, Ts, Td, Tr, geometry)
+        return q, u, du, forces
+
+    def rhs(t: float, s: np.ndarray) -> np.ndarray:
+        _, u, du, _ = speeds_and_accelerations(t, s)
+        c, sn = np.cos(s[2]), np.sin(s[2])
+        return np.array([c * u[0] - sn * u[1], sn * u[0] + c * u[1], u[2], u[3], u[4], u[5], u[6],
+                         u[7], du[3], du[5], du[6]])  # fmt: skip
+
+    def capsize(t: float, s: np.ndarray) -> float:
+        return CAPSIZE_ROLL - abs(s[3])
+
+    capsize.terminal = True  # type: ignore[attr-defined]
+
+    def contact(t: float, s: np.ndarray) -> float:
+        q, u, du, forces = speeds_and_accelerations(t, s)
+        rear, front = model.contact_normal_loads(q, u, du, forces)
+        return float(min(rear, front))
+
+    contact.terminal = True  # type: ignore[attr-defined]
+    t_eval = np.arange(0.0, duration + 0.5 * dt, dt)
+    t_eval = t_eval[t_eval <= duration]
+    sol = solve_ivp(rhs, (0.0, duration), s0, method=method, t_eval=t_eval, rtol=rtol, atol=atol,
+                    events=[capsize, contact])  # fmt: skip
+    status, reason, event, t_event = "ok", "", "", float("nan")
+    if sol.status == -1:
+        status, reason = "failed", f"the integrator stopped: {sol.message}"
+    elif sol.status == 1:
+        status = "failed"
+        if sol.t_events[0].size:
+            event, t_event = "capsize", float(sol.t_events[0][0])
+            reason = f"capsize: |roll| reached 80 deg at {t_event:.3f} s"
+        else:
+            event, t_event = "loss-of-contact", float(sol.t_events[1][0])
+            reason = f"loss of contact: a normal load reached zero at {t_event:.3f} s"
+    signals = _signals(model, sol.t, sol.y, torques, extra)
+    return SimulationResult(model.name, float(speed), float(np.degrees(roll)), signals, status,
+                            reason, event, t_event, int(sol.nfev))  # fmt: skip
+
+
+def _signals(model: WhippleModel, t: np.ndarray, y: np.ndarray, torques: Any,
+             extra: SteerTorqueInput) -> dict[str, np.ndarray]:  # fmt: skip
+    s = y.T
+    q = s[:, [3, 4, 6]]
+    u = model.dependent_speeds(q, s[:, 8:11])
+    Ts = np.array([torques(ti)[0] for ti in t])
+    Td = np.array([torques(ti)[1] for ti in t])
+    du, forces = model.accelerations(q, u, Ts, Td, 0.0 * Ts)
+    rear, front = model.contact_normal_loads(q, u, du, forces)
+    energy = model.energy(q, u)["total"]
+    deg = np.degrees
+    # the rear contact velocity is in yaw-frame components: speed and sideways (ISO) part
+    return {
+        "time_s": t,
+        "x_m": s[:, 0],
+        "y_m": -s[:, 1],
+        "yaw_deg": -deg(s[:, 2]),
+        "roll_deg": deg(s[:, 3]),
+        "pitch_deg": -deg(s[:, 4]),
+        "steer_deg": -deg(s[:, 6]),
+        "roll_rate_deg_per_s": deg(u[:, 3]),
+        "steer_rate_deg_per_s": -deg(u[:, 6]),
+        "yaw_rate_deg_per_s": -deg(u[:, 2]),
+        "speed_mps": np.hypot(u[:, 0], u[:, 1]),
+        "steer_torque_Nm": -Ts,
+        "drive_torque_Nm": Td,
+        "rear_normal_load_N": rear,
+        "front_normal_load_N": front,
+        "energy_J": energy,
+    }

@@ -1,0 +1,179 @@
+"""Stability maps of the nonlinear no-slip model: eigenvalues of its linearisation about
+straight running or steady turns, against speed (x roll), with named modes.
+
+Modes (bicycles, Meijaard et al. 2007): weave (two slots, the oscillatory pair or its two real
+branches), capsize and castor, named per point by :func:`singletrack.linear.eigen.mode_order`
+on the four eigenvalues of the roll/steer dynamics. In a steady turn the linearisation also has
+the speed mode (the rear wheel rate; one eigenvalue at zero, the turn family's direction),
+reported apart as ``speed`` and left out of the naming.
+
+Signs: eigenvalues do not depend on axes; the roll of a turn is reported ISO (positive leans
+right, i.e. a right turn), eigenvectors over ISO states (roll, steer, roll rate, steer rate:
+steer components flip sign from the benchmark's).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any
+
+import numpy as np
+
+from singletrack.dynamics.linearise import linearise, steady_turn, straight_running
+from singletrack.dynamics.whipple import WhippleModel, whipple_model
+from singletrack.errors import ParameterError
+
+__all__ = ["MODE_NAMES", "TYRE_LAWS", "StabilityMap", "stability_map"]
+
+#: the mode slots of :attr:`StabilityMap.eigenvalues`
+MODE_NAMES = ("weave_1", "weave_2", "capsize", "castor")
+#: the tyre laws the dynamics supports so far
+TYRE_LAWS = ("no-slip",)
+_ISO_STATE_SIGN = np.array([1.0, -1.0, 1.0, -1.0])
+
+
+@dataclasses.dataclass(frozen=True)
+class StabilityMap:
+    """Eigenvalues over speeds x rolls (1/s; slots of :data:`MODE_NAMES`), the speed mode's
+    eigenvalue, the equilibrium torques (ISO: steer torque positive steers left, N m), status
+    and reason per point."""
+
+    vehicle: str
+    tyre: str
+    speeds: np.ndarray
+    rolls: np.ndarray
+    eigenvalues: np.ndarray
+    eigenvectors: np.ndarray
+    speed_mode: np.ndarray
+    steer: np.ndarray
+    steer_torque: np.ndarray
+    jacobian_error: np.ndarray
+    status: np.ndarray
+    reason: np.ndarray
+
+    @property
+    def stable(self) -> np.ndarray:
+        """True where every mode's real part is negative (the speed mode is neutral)."""
+        return np.all(self.eigenvalues.real < 0, -1) & (self.status == "ok")
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready: per roll, per mode, real and imaginary parts against speed."""
+        ev = self.eigenvalues
+        out: dict[str, Any] = {
+            "vehicle": self.vehicle,
+            "tyre": self.tyre,
+            "model": "nonlinear no-slip (Carvallo-Whipple) equations, linearised by complex step",
+            "speed_mps": self.speeds.tolist(),
+            "roll_deg": np.degrees(self.rolls).tolist(),
+            "status": self.status.tolist(),
+            "reason": self.reason.tolist(),
+            "stable": self.stable.tolist(),
+            "steer_deg": np.degrees(self.steer).tolist(),
+            "steer_torque_Nm": self.steer_torque.tolist(),
+            "modes": {
+                name: {"eigenvalue_real_per_s": ev[..., k].real.tolist(),
+                       "eigenvalue_imag_rad_per_s": ev[..., k].imag.tolist()}
+                for k, name in enumerate(MODE_NAMES)
+            },  # fmt: skip
+            "speed_mode_eigenvalue_real_per_s": self.speed_mode.real.tolist(),
+            "jacobian_error_estimate": float(np.nanmax(self.jacobian_error)),
+        }
+        return out
+
+    def to_xarray(self) -> Any:
+        import xarray as xr
+
+        coords = {"speed_mps": ("speed_mps", self.speeds, {"units": "m/s"}),
+                  "roll_deg": ("roll_deg", np.degrees(self.rolls), {"units": "deg"}),
+                  "mode": ("mode", list(MODE_NAMES))}  # fmt: skip
+        dims = ("roll_deg", "speed_mps")
+        return xr.Dataset(
+            {
+                "eigenvalue_real_per_s": (dims + ("mode",), self.eigenvalues.real, {"units": "1/s"}),
+                "eigenvalue_imag_rad_per_s": (dims + ("mode",), self.eigenvalues.imag, {"units": "rad/s"}),
+                "speed_mode_real_per_s": (dims, self.speed_mode.real, {"units": "1/s"}),
+                "steer_deg": (dims, np.degrees(self.steer), {"units": "deg"}),
+                "steer_torque_Nm": (dims, self.steer_torque, {"units": "N m"}),
+                "stable": (dims, self.stable),
+                "status": (dims, self.status.astype(str)),
+                "reason": (dims, self.reason.astype(str)),
+            },
+            coords=coords,
+            attrs={"vehicle": self.vehicle, "tyre": self.tyre, "convention": "ISO 8855"},
+        )
+
+    def to_dataframe(self) -> Any:
+        """One row per (roll, speed) point, one column per mode's real and imaginary part."""
+        import pandas as pd
+
+        R, V = np.meshgrid(np.degrees(self.rolls), self.speeds, indexing="ij")
+        data: dict[str, Any] = {"roll_deg": R.ravel(), "speed_mps": V.ravel()}
+        for k, name in enumerate(MODE_NAMES):
+            data[f"{name}_real_per_s"] = self.eigenvalues[..., k].real.ravel()
+            data[f"{name}_imag_rad_per_s"] = self.eigenvalues[..., k].imag.ravel()
+        data["steer_deg"] = np.degrees(self.steer).ravel()
+        data["steer_torque_Nm"] = self.steer_torque.ravel()
+        data["stable"] = self.stable.ravel()
+        data["status"] = self.status.ravel()
+        data["reason"] = self.reason.ravel()
+        return pd.DataFrame(data)
+
+
+def stability_map(vehicle: Any, speeds: Any, rolls: Any = 0.0, tyre: str = "no-slip") -> StabilityMap:
+    """Eigen-analysis of the nonlinear model about straight running (roll 0) or steady turns.
+
+    Parameters
+    ----------
+    vehicle : name, BenchmarkParameters, CorneringVehicle or WhippleModel
+    speeds : array_like
+        Rear-contact speeds, m/s (1-D).
+    rolls : array_like
+        Rolls of the steady turns, rad (ISO: positive leans right); 0 is straight running.
+    tyre : str
+        The tyre law; only ``"no-slip"`` so far.
+
+    Examples
+    --------
+    >>> m = stability_map("benchmark", [5.0])
+    >>> complex(m.eigenvalues[0, 0, 0]).real.__round__(6), m.stable[0, 0]
+    (-0.775342, np.True_)
+    """
+    if tyre not in TYRE_LAWS:
+        raise ParameterError(f"tyre {tyre!r}: the dynamics supports {', '.join(TYRE_LAWS)} so far "
+                             "(tyre laws with relaxation are not implemented yet)")  # fmt: skip
+    from singletrack.linear.eigen import mode_order
+
+    model = vehicle if isinstance(vehicle, WhippleModel) else whipple_model(vehicle)
+    v = np.atleast_1d(np.asarray(speeds, float))
+    phi = np.atleast_1d(np.asarray(rolls, float))
+    if v.ndim != 1 or phi.ndim != 1:
+        raise ParameterError("stability_map: speeds and rolls must be 1-D")
+    V, P = np.meshgrid(v, phi)  # (roll, speed)
+    status = np.full(V.shape, "ok", dtype=object)
+    reason = np.full(V.shape, "", dtype=object)
+    upright = P == 0
+    z = np.zeros((*V.shape, 5))
+    torques = np.zeros((*V.shape, 3))
+    if np.any(upright):
+        eq = straight_running(model, V[upright])
+        z[upright], torques[upright] = eq.z, eq.torques
+    if np.any(~upright):
+        eq = steady_turn(model, V[~upright], P[~upright])
+        z[~upright], torques[~upright] = eq.z, eq.torques
+        status[~upright], reason[~upright] = eq.status, eq.reason
+    A, _, err = linearise(model, z, torques)
+    lam, vec = np.linalg.eig(A)
+    # the speed mode: the eigenvalue whose eigenvector lies most along the rear wheel rate
+    k_speed = np.argmax(np.abs(vec[..., 4, :]) / np.linalg.norm(vec[..., :4, :], axis=-2).clip(1e-300), -1)
+    speed_mode = np.take_along_axis(lam, k_speed[..., None], -1)[..., 0]
+    keep = np.argsort(np.arange(5) == k_speed[..., None], -1, kind="stable")[..., :4]
+    lam4 = np.take_along_axis(lam, keep, -1)
+    vec4 = np.take_along_axis(vec[..., :4, :], keep[..., None, :], -1)
+    order = mode_order(lam4, V)
+    lam4 = np.take_along_axis(lam4, order, -1)
+    vec4 = np.take_along_axis(vec4, order[..., None, :], -1)
+    vec4 = vec4 * _ISO_STATE_SIGN[:, None]
+    bad = status != "ok"
+    lam4[bad] = np.nan
+    return StabilityMap(model.name, tyre, v, phi, lam4, vec4, speed_mode, -z[..., 1], -torques[..., 0], err,
+                        status, reason)  # fmt: skip
