@@ -86,13 +86,18 @@ def test_mirror_symmetry():
     assert np.allclose(a.signals["x_m"], b.signals["x_m"], atol=1e-9)
 
 
-def test_capsize_event_stops_the_run():
-    """Below the weave speed the bicycle falls: the run stops at |roll| = 80 deg with status
-    'failed' and the reason."""
-    r = simulate("benchmark", 1.0, 10.0, perturb={"roll": 0.05})
-    assert r.status == "failed" and r.event == "capsize"
-    assert abs(abs(r.signals["roll_deg"][-1]) - 80) < 10
-    assert "capsize" in r.reason
+def test_fall_stops_the_run():
+    """Started at 75 deg of roll at 2 m/s the bicycle falls: with only the capsize event the
+    run stops at |roll| = 80 deg; with the contact event too, it stops earlier, when the
+    falling frame unloads the rear wheel (normal load zero), status 'failed' with the reason."""
+    r = simulate("benchmark", 2.0, 3.0, perturb={"roll": 1.3}, events=("capsize",))
+    assert r.status == "failed" and r.event == "capsize" and "80 deg" in r.reason
+    assert r.event_time_s < 1.0
+    r2 = simulate("benchmark", 2.0, 3.0, perturb={"roll": 1.3})
+    assert r2.event == "loss-of-contact" and r2.event_time_s < r.event_time_s
+    s = r2.signals
+    loads = np.minimum(s["rear_normal_load_N"], s["front_normal_load_N"])
+    assert np.all(loads > 0) and loads[-1] < 0.5 * loads.max()
 
 
 def test_from_a_steady_turn_stays_on_the_circle():

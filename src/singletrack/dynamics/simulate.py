@@ -120,7 +120,8 @@ def _unit(name: str) -> str:
 def simulate(vehicle: Any, speed: float, duration: float, roll: float = 0.0,
              perturb: Mapping[str, float] | None = None, steer_torque: SteerTorqueInput | None = None,
              dt: float = 0.01, rtol: float = 1e-9, atol: float = 1e-11,
-             method: str = "DOP853") -> SimulationResult:  # fmt: skip
+             method: str = "DOP853",
+             events: tuple[str, ...] = ("capsize", "loss-of-contact")) -> SimulationResult:  # fmt: skip
     """Simulate from straight running (``roll = 0``) or a steady turn at ``roll``.
 
     Parameters
@@ -139,6 +140,11 @@ def simulate(vehicle: Any, speed: float, duration: float, roll: float = 0.0,
         A step or pulse added to the equilibrium's steer torque.
     dt : float
         Output interval, s.
+    rtol, atol, method
+        Passed to ``scipy.integrate.solve_ivp``.
+    events : tuple of str
+        Terminal events to watch: ``"capsize"`` (|roll| > 80 deg), ``"loss-of-contact"`` (a
+        normal load reaches zero; it costs an evaluation of the accelerations per step).
 
     Examples
     --------
@@ -206,18 +212,22 @@ def simulate(vehicle: Any, speed: float, duration: float, roll: float = 0.0,
     contact.terminal = True  # type: ignore[attr-defined]
     t_eval = np.arange(0.0, duration + 0.5 * dt, dt)
     t_eval = t_eval[t_eval <= duration]
+    unknown = sorted(set(events) - {"capsize", "loss-of-contact"})
+    if unknown:
+        raise ParameterError(f"events {unknown}: expected some of capsize, loss-of-contact")
+    watched = [(name, fn) for name, fn in (("capsize", capsize), ("loss-of-contact", contact)) if name in events]
     sol = solve_ivp(rhs, (0.0, duration), s0, method=method, t_eval=t_eval, rtol=rtol, atol=atol,
-                    events=[capsize, contact])  # fmt: skip
+                    events=[fn for _, fn in watched] or None)  # fmt: skip
     status, reason, event, t_event = "ok", "", "", float("nan")
     if sol.status == -1:
         status, reason = "failed", f"the integrator stopped: {sol.message}"
     elif sol.status == 1:
         status = "failed"
-        if sol.t_events[0].size:
-            event, t_event = "capsize", float(sol.t_events[0][0])
+        k = next(i for i, te in enumerate(sol.t_events) if te.size)
+        event, t_event = watched[k][0], float(sol.t_events[k][0])
+        if event == "capsize":
             reason = f"capsize: |roll| reached 80 deg at {t_event:.3f} s"
         else:
-            event, t_event = "loss-of-contact", float(sol.t_events[1][0])
             reason = f"loss of contact: a normal load reached zero at {t_event:.3f} s"
     signals = _signals(model, sol.t, sol.y, torques, extra)
     return SimulationResult(model.name, float(speed), float(np.degrees(roll)), signals, status,
