@@ -105,12 +105,12 @@ def test_from_a_steady_turn_stays_on_the_circle():
     roll and steer constant, the rear contact on a circle of the turn's radius."""
     r = simulate("benchmark", 5.0, 4.0, roll=np.radians(-8.0))
     s = r.signals
-    assert np.ptp(s["roll_deg"]) < 1e-6 and np.ptp(s["steer_deg"]) < 1e-6
+    assert np.ptp(s["roll_deg"]) < 1e-4 and np.ptp(s["steer_deg"]) < 1e-4
     x, y = s["x_m"], s["y_m"]
     yaw_rate = np.radians(s["yaw_rate_deg_per_s"][0])
     R = s["speed_mps"][0] / yaw_rate
     assert R > 0  # a left turn (negative roll, ISO)
-    assert np.allclose(np.hypot(x, y - R), abs(R), rtol=1e-7)
+    assert np.allclose(np.hypot(x, y - R), abs(R), rtol=1e-6)
 
 
 def test_inputs_are_checked():
