@@ -102,8 +102,9 @@ def test_trim_points_are_equilibria(vehicle):
     from singletrack.tyres.contact import NoSlipContact
     from singletrack.vehicles.cornering import load_cornering_vehicle
 
-    veh = load_cornering_vehicle(vehicle).replace(rear_tyre=NoSlipContact(), front_tyre=NoSlipContact(),
-                                                  aero=None)  # fmt: skip
+    veh = load_cornering_vehicle(vehicle).replace(
+        rear_tyre=NoSlipContact(), front_tyre=NoSlipContact(), aero=None
+    )
     r = trim(veh, [4.0, 6.0, 20.0], roll=np.radians([-10.0, -30.0, 25.0]))
     assert np.all(r.status == "converged")
     model = whipple_model(veh)

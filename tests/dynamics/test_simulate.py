@@ -12,7 +12,9 @@ from singletrack.errors import ParameterError
 from singletrack.linear.published import EIGENVALUES
 
 
-@pytest.mark.parametrize(("vehicle", "overrides"), [("benchmark", {}), ("benchmark-torus", {"rhoR": 0.02, "rhoF": 0.025})])
+@pytest.mark.parametrize(
+    ("vehicle", "overrides"), [("benchmark", {}), ("benchmark-torus", {"rhoR": 0.02, "rhoF": 0.025})]
+)
 def test_energy_is_conserved(vehicle, overrides):
     """(b) No drive, no drag: the Whipple model is conservative, so the total energy stays
     constant to 1e-8 relative over 10 s of a large, nonlinear motion (knife edges and toroidal
@@ -31,8 +33,14 @@ def _identified_eigenvalues(r, dt):
     """Eigenvalues of the one-step map X1 = Phi X0 fitted to the simulated (roll, steer, roll
     rate, steer rate) samples (a linear system's exact discrete map)."""
     s = r.signals
-    X = np.vstack([np.radians(s["roll_deg"]), np.radians(s["steer_deg"]),
-                   np.radians(s["roll_rate_deg_per_s"]), np.radians(s["steer_rate_deg_per_s"])])  # fmt: skip
+    X = np.vstack(
+        [
+            np.radians(s["roll_deg"]),
+            np.radians(s["steer_deg"]),
+            np.radians(s["roll_rate_deg_per_s"]),
+            np.radians(s["steer_rate_deg_per_s"]),
+        ]
+    )
     X0, X1 = X[:, :-1], X[:, 1:]
     Phi = X1 @ np.linalg.pinv(X0)
     return np.log(np.linalg.eigvals(Phi).astype(complex)) / dt
@@ -45,8 +53,9 @@ def test_small_perturbations_follow_table2(speed):
     eigenvalues at 3, 5 and 7 m/s (weave unstable at 3, all stable at 5, capsize unstable at 7),
     to 1e-4 relative (the perturbation's nonlinear and the integrator's errors)."""
     dt = 0.005
-    r = simulate("benchmark", speed, 1.0, perturb={"roll_rate": 1e-4, "steer_rate": 3e-4}, dt=dt,
-                 rtol=1e-12, atol=1e-16)  # fmt: skip
+    r = simulate(
+        "benchmark", speed, 1.0, perturb={"roll_rate": 1e-4, "steer_rate": 3e-4}, dt=dt, rtol=1e-12, atol=1e-16
+    )
     ours = np.sort_complex(_identified_eigenvalues(r, dt))
     ref = np.sort_complex(EIGENVALUES[int(speed)])
     assert np.max(np.abs(ours - ref) / np.abs(ref)) < 1e-4

@@ -136,8 +136,29 @@ def _derive():  # pragma: no cover - exercised by the slow regeneration test
     return {k: sm.Matrix(v).xreplace(rep) for k, v in out.items()}, plain_q, plain_u
 
 
-GEOMETRY_KEYS = ("JB", "GB", "zB", "JH", "GH", "zH", "JR", "GR", "zR", "JF", "GF", "zF", "A", "RB", "RH",
-                 "rear_contact_z_check", "hol", "hol_pitch", "hol_steer", "hol_roll", "front_contact")
+GEOMETRY_KEYS = (
+    "JB",
+    "GB",
+    "zB",
+    "JH",
+    "GH",
+    "zH",
+    "JR",
+    "GR",
+    "zR",
+    "JF",
+    "GF",
+    "zF",
+    "A",
+    "RB",
+    "RH",
+    "rear_contact_z_check",
+    "hol",
+    "hol_pitch",
+    "hol_steer",
+    "hol_roll",
+    "front_contact",
+)
 BIAS_KEYS = ("aB", "alB", "aH", "alH", "aR", "alR", "aF", "alF", "Ab")
 
 
@@ -151,9 +172,13 @@ def _function(name: str, keys: tuple[str, ...], exprs: dict, args: list[str], pr
         layout.append((k, m.shape[0], m.shape[1]))
         flat.extend(list(m))
     subs, reduced = sm.cse(flat, symbols=sm.numbered_symbols("x"), optimizations="basic")
-    lines = [f"{name.upper()}_LAYOUT = {tuple(layout)!r}", "", "",
-             f"def {name}({', '.join(args)}, sin, cos, sqrt):",
-             f'    """The entries of {name.upper()}_LAYOUT, flat (row-major); any numeric type."""']
+    lines = [
+        f"{name.upper()}_LAYOUT = {tuple(layout)!r}",
+        "",
+        "",
+        f"def {name}({', '.join(args)}, sin, cos, sqrt):",
+        f'    """The entries of {name.upper()}_LAYOUT, flat (row-major); any numeric type."""',
+    ]
     for sym, e in subs:
         lines.append(f"    {sym} = {printer.doprint(e)}")
     lines.append("    return (")

@@ -33,8 +33,9 @@ __all__ = [
 _H = 1e-30
 
 
-def reduced_derivative(model: WhippleModel, z: np.ndarray, torques: np.ndarray,
-                       pitch_guess: Any = 0.0) -> np.ndarray:  # fmt: skip
+def reduced_derivative(
+    model: WhippleModel, z: np.ndarray, torques: np.ndarray, pitch_guess: Any = 0.0
+) -> np.ndarray:
     """dz/dt for the reduced state ``z`` (..., 5) under ``torques`` (..., 3) = (steer, drive,
     roll) torques in benchmark signs (drive positive propulsive)."""
     z = np.asarray(z)
@@ -48,8 +49,9 @@ def reduced_derivative(model: WhippleModel, z: np.ndarray, torques: np.ndarray,
     return np.stack([z[..., 2], z[..., 3], du[..., 3], du[..., 6], du[..., 5]], -1)
 
 
-def linearise(model: WhippleModel, z0: np.ndarray, torques0: np.ndarray,
-              h: float = _H) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # fmt: skip
+def linearise(
+    model: WhippleModel, z0: np.ndarray, torques0: np.ndarray, h: float = _H
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """A (..., 5, 5) and B (..., 5, 3) of dz/dt about (z0, torques0), and an error estimate of A.
 
     Every column comes from one complex-step evaluation; all columns and all points in one
@@ -98,12 +100,20 @@ def straight_running(model: WhippleModel, speeds: Any) -> Equilibrium:
     z[..., 4] = -v / model.p["rR"]
     torques = np.zeros((*shape, 3))
     res = np.max(np.abs(reduced_derivative(model, z, torques)), -1)
-    return Equilibrium(z, torques, np.zeros(shape), np.broadcast_to(v, shape), res,
-                       np.full(shape, "ok", dtype=object), np.full(shape, "", dtype=object))  # fmt: skip
+    return Equilibrium(
+        z,
+        torques,
+        np.zeros(shape),
+        np.broadcast_to(v, shape),
+        res,
+        np.full(shape, "ok", dtype=object),
+        np.full(shape, "", dtype=object),
+    )
 
 
-def _contact_speed_per_rate(model: WhippleModel, roll: np.ndarray, steer: np.ndarray,
-                            pitch: np.ndarray) -> np.ndarray:  # fmt: skip
+def _contact_speed_per_rate(
+    model: WhippleModel, roll: np.ndarray, steer: np.ndarray, pitch: np.ndarray
+) -> np.ndarray:
     q = np.stack(np.broadcast_arrays(roll, pitch, steer), -1)
     ui = np.zeros_like(q)
     ui[..., 1] = 1.0
@@ -111,8 +121,9 @@ def _contact_speed_per_rate(model: WhippleModel, roll: np.ndarray, steer: np.nda
     return np.sqrt(u[..., 0] ** 2 + u[..., 1] ** 2)
 
 
-def steady_turn(model: WhippleModel, speeds: Any, roll: Any, tol: float = 1e-12,
-                max_iter: int = 40) -> Equilibrium:  # fmt: skip
+def steady_turn(
+    model: WhippleModel, speeds: Any, roll: Any, tol: float = 1e-12, max_iter: int = 40
+) -> Equilibrium:
     """Steady turns at rear-contact speed ``speeds`` (m/s) and roll ``roll`` (rad, benchmark =
     ISO sign: positive leans right), with the steer torque and the drive torque that hold them.
 
@@ -133,8 +144,9 @@ def steady_turn(model: WhippleModel, speeds: Any, roll: Any, tol: float = 1e-12,
     if not np.all(ok):
         # continuation from a tenth of the roll
         bad = ~ok
-        yb = y[bad] * 0 + np.stack([delta0[bad] * 0.1, (K[..., 1, 0] * phi + K[..., 1, 1] * delta0)[bad] * 0.1,
-                                    0 * phi[bad]], -1)  # fmt: skip
+        yb = y[bad] * 0 + np.stack(
+            [delta0[bad] * 0.1, (K[..., 1, 0] * phi + K[..., 1, 1] * delta0)[bad] * 0.1, 0 * phi[bad]], -1
+        )
         okb = np.ones(bad.sum(), bool)
         for frac in np.linspace(0.1, 1.0, 10):
             yb, resb, okb = _newton_turn(model, v[bad], phi[bad] * frac, yb, tol, max_iter)
@@ -154,11 +166,16 @@ def _turn_state(model: WhippleModel, v: Any, phi: Any, y: np.ndarray) -> tuple[A
     return z, torques, pitch
 
 
-def _newton_turn(model: WhippleModel, v: np.ndarray, phi: np.ndarray, y: np.ndarray, tol: float,
-                 max_iter: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # fmt: skip
+def _newton_turn(
+    model: WhippleModel, v: np.ndarray, phi: np.ndarray, y: np.ndarray, tol: float, max_iter: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     def residual(yy: np.ndarray) -> np.ndarray:
-        z, torques, pitch = _turn_state(model.expanded() if yy.ndim > y.ndim else model, v[..., None] if yy.ndim > y.ndim else v,
-                                        phi[..., None] if yy.ndim > y.ndim else phi, yy)  # fmt: skip
+        z, torques, _pitch = _turn_state(
+            model.expanded() if yy.ndim > y.ndim else model,
+            v[..., None] if yy.ndim > y.ndim else v,
+            phi[..., None] if yy.ndim > y.ndim else phi,
+            yy,
+        )
         f = reduced_derivative(model.expanded() if yy.ndim > y.ndim else model, z, torques)
         return f[..., 2:]
 

@@ -64,8 +64,10 @@ class SteerTorqueInput:
                 return cls("pulse", float(parts[1]), float(parts[3]), float(parts[2]))
         except ValueError:
             pass
-        raise ParameterError(f"steer torque {text!r}: expected step:T_START_s:AMPLITUDE_Nm or "
-                             "pulse:T_START_s:DURATION_s:AMPLITUDE_Nm")  # fmt: skip
+        raise ParameterError(
+            f"steer torque {text!r}: expected step:T_START_s:AMPLITUDE_Nm or "
+            "pulse:T_START_s:DURATION_s:AMPLITUDE_Nm"
+        )
 
 
 @dataclasses.dataclass(frozen=True)
@@ -87,11 +89,18 @@ class SimulationResult:
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready: the run's settings, status and final values (not the whole history)."""
         final = {k: float(v[-1]) for k, v in self.signals.items()}
-        return {"vehicle": self.vehicle, "speed_mps": self.speed_mps,
-                "initial_roll_deg": self.initial_roll_deg, "status": self.status,
-                "reason": self.reason, "event": self.event,
-                "event_time_s": self.event_time_s, "samples": int(self.signals["time_s"].size),
-                "final": final, "max_abs_roll_deg": float(np.max(np.abs(self.signals["roll_deg"])))}  # fmt: skip
+        return {
+            "vehicle": self.vehicle,
+            "speed_mps": self.speed_mps,
+            "initial_roll_deg": self.initial_roll_deg,
+            "status": self.status,
+            "reason": self.reason,
+            "event": self.event,
+            "event_time_s": self.event_time_s,
+            "samples": int(self.signals["time_s"].size),
+            "final": final,
+            "max_abs_roll_deg": float(np.max(np.abs(self.signals["roll_deg"]))),
+        }
 
     def to_dataframe(self) -> Any:
         import pandas as pd
@@ -103,25 +112,49 @@ class SimulationResult:
 
         t = self.signals["time_s"]
         data = {k: ("time_s", v, {"units": _unit(k)}) for k, v in self.signals.items() if k != "time_s"}
-        return xr.Dataset(data, coords={"time_s": ("time_s", t, {"units": "s"})},
-                          attrs={"vehicle": self.vehicle, "speed_mps": self.speed_mps,
-                                 "status": self.status, "reason": self.reason, "event": self.event,
-                                 "convention": "ISO 8855: x forward, y left, z up"})  # fmt: skip
+        return xr.Dataset(
+            data,
+            coords={"time_s": ("time_s", t, {"units": "s"})},
+            attrs={
+                "vehicle": self.vehicle,
+                "speed_mps": self.speed_mps,
+                "status": self.status,
+                "reason": self.reason,
+                "event": self.event,
+                "convention": "ISO 8855: x forward, y left, z up",
+            },
+        )
 
 
 def _unit(name: str) -> str:
-    for suffix, unit in (("_deg_per_s", "deg/s"), ("_deg", "deg"), ("_mps", "m/s"), ("_Nm", "N m"),
-                         ("_N", "N"), ("_J", "J"), ("_m", "m"), ("_s", "s")):  # fmt: skip
+    for suffix, unit in (
+        ("_deg_per_s", "deg/s"),
+        ("_deg", "deg"),
+        ("_mps", "m/s"),
+        ("_Nm", "N m"),
+        ("_N", "N"),
+        ("_J", "J"),
+        ("_m", "m"),
+        ("_s", "s"),
+    ):
         if name.endswith(suffix):
             return unit
     return "1"
 
 
-def simulate(vehicle: Any, speed: float, duration: float, roll: float = 0.0,
-             perturb: Mapping[str, float] | None = None, steer_torque: SteerTorqueInput | None = None,
-             dt: float = 0.01, rtol: float = 1e-9, atol: float = 1e-11,
-             method: str = "DOP853",
-             events: tuple[str, ...] = ("capsize", "loss-of-contact")) -> SimulationResult:  # fmt: skip
+def simulate(
+    vehicle: Any,
+    speed: float,
+    duration: float,
+    roll: float = 0.0,
+    perturb: Mapping[str, float] | None = None,
+    steer_torque: SteerTorqueInput | None = None,
+    dt: float = 0.01,
+    rtol: float = 1e-9,
+    atol: float = 1e-11,
+    method: str = "DOP853",
+    events: tuple[str, ...] = ("capsize", "loss-of-contact"),
+) -> SimulationResult:
     """Simulate from straight running (``roll = 0``) or a steady turn at ``roll``.
 
     Parameters
@@ -168,8 +201,9 @@ def simulate(vehicle: Any, speed: float, duration: float, roll: float = 0.0,
     else:
         eq = steady_turn(model, speed, roll)
         if eq.status != "ok":
-            raise ParameterError(f"{model.name}: no steady turn at {speed} m/s and roll "
-                                 f"{np.degrees(roll):.3g} deg: {eq.reason}")  # fmt: skip
+            raise ParameterError(
+                f"{model.name}: no steady turn at {speed} m/s and roll {np.degrees(roll):.3g} deg: {eq.reason}"
+            )
     z = np.array(eq.z, float)
     # ISO -> benchmark: roll and roll rate keep their sign, steer and steer rate flip
     z[0] += perturb.get("roll", 0.0)
@@ -184,8 +218,9 @@ def simulate(vehicle: Any, speed: float, duration: float, roll: float = 0.0,
     def torques(t: float) -> tuple[float, float, float]:
         return (T0[0] - extra(t), T0[1], T0[2])  # ISO steer torque -> benchmark: flip
 
-    def speeds_and_accelerations(t: float, s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray,
-                                                                  np.ndarray]:  # fmt: skip
+    def speeds_and_accelerations(
+        t: float, s: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         q = s[[3, 4, 6]]
         geometry = model.kinematics(q)
         u = model.dependent_speeds(q, s[8:11], geometry)
@@ -196,8 +231,21 @@ def simulate(vehicle: Any, speed: float, duration: float, roll: float = 0.0,
     def rhs(t: float, s: np.ndarray) -> np.ndarray:
         _, u, du, _ = speeds_and_accelerations(t, s)
         c, sn = np.cos(s[2]), np.sin(s[2])
-        return np.array([c * u[0] - sn * u[1], sn * u[0] + c * u[1], u[2], u[3], u[4], u[5], u[6],
-                         u[7], du[3], du[5], du[6]])  # fmt: skip
+        return np.array(
+            [
+                c * u[0] - sn * u[1],
+                sn * u[0] + c * u[1],
+                u[2],
+                u[3],
+                u[4],
+                u[5],
+                u[6],
+                u[7],
+                du[3],
+                du[5],
+                du[6],
+            ]
+        )
 
     def capsize(t: float, s: np.ndarray) -> float:
         return CAPSIZE_ROLL - abs(s[3])
@@ -215,9 +263,19 @@ def simulate(vehicle: Any, speed: float, duration: float, roll: float = 0.0,
     unknown = sorted(set(events) - {"capsize", "loss-of-contact"})
     if unknown:
         raise ParameterError(f"events {unknown}: expected some of capsize, loss-of-contact")
-    watched = [(name, fn) for name, fn in (("capsize", capsize), ("loss-of-contact", contact)) if name in events]
-    sol = solve_ivp(rhs, (0.0, duration), s0, method=method, t_eval=t_eval, rtol=rtol, atol=atol,
-                    events=[fn for _, fn in watched] or None)  # fmt: skip
+    watched = [
+        (name, fn) for name, fn in (("capsize", capsize), ("loss-of-contact", contact)) if name in events
+    ]
+    sol = solve_ivp(
+        rhs,
+        (0.0, duration),
+        s0,
+        method=method,
+        t_eval=t_eval,
+        rtol=rtol,
+        atol=atol,
+        events=[fn for _, fn in watched] or None,
+    )
     status, reason, event, t_event = "ok", "", "", float("nan")
     if sol.status == -1:
         status, reason = "failed", f"the integrator stopped: {sol.message}"
@@ -230,12 +288,22 @@ def simulate(vehicle: Any, speed: float, duration: float, roll: float = 0.0,
         else:
             reason = f"loss of contact: a normal load reached zero at {t_event:.3f} s"
     signals = _signals(model, sol.t, sol.y, torques, extra)
-    return SimulationResult(model.name, float(speed), float(np.degrees(roll)), signals, status,
-                            reason, event, t_event, int(sol.nfev))  # fmt: skip
+    return SimulationResult(
+        model.name,
+        float(speed),
+        float(np.degrees(roll)),
+        signals,
+        status,
+        reason,
+        event,
+        t_event,
+        int(sol.nfev),
+    )
 
 
-def _signals(model: WhippleModel, t: np.ndarray, y: np.ndarray, torques: Any,
-             extra: SteerTorqueInput) -> dict[str, np.ndarray]:  # fmt: skip
+def _signals(
+    model: WhippleModel, t: np.ndarray, y: np.ndarray, torques: Any, extra: SteerTorqueInput
+) -> dict[str, np.ndarray]:
     s = y.T
     q = s[:, [3, 4, 6]]
     u = model.dependent_speeds(q, s[:, 8:11])
@@ -246,7 +314,7 @@ def _signals(model: WhippleModel, t: np.ndarray, y: np.ndarray, torques: Any,
     energy = model.energy(q, u)["total"]
     deg = np.degrees
     # the rear contact velocity is in yaw-frame components: speed and sideways (ISO) part
-    return {
+    out = {
         "time_s": t,
         "x_m": s[:, 0],
         "y_m": -s[:, 1],
@@ -264,3 +332,4 @@ def _signals(model: WhippleModel, t: np.ndarray, y: np.ndarray, torques: Any,
         "front_normal_load_N": front,
         "energy_J": energy,
     }
+    return {k: np.asarray(v, float) + 0.0 for k, v in out.items()}  # no negative zeros

@@ -71,10 +71,12 @@ class StabilityMap:
             "steer_deg": np.degrees(self.steer).tolist(),
             "steer_torque_Nm": self.steer_torque.tolist(),
             "modes": {
-                name: {"eigenvalue_real_per_s": ev[..., k].real.tolist(),
-                       "eigenvalue_imag_rad_per_s": ev[..., k].imag.tolist()}
+                name: {
+                    "eigenvalue_real_per_s": ev[..., k].real.tolist(),
+                    "eigenvalue_imag_rad_per_s": ev[..., k].imag.tolist(),
+                }
                 for k, name in enumerate(MODE_NAMES)
-            },  # fmt: skip
+            },
             "speed_mode_eigenvalue_real_per_s": self.speed_mode.real.tolist(),
             "jacobian_error_estimate": float(np.nanmax(self.jacobian_error)),
         }
@@ -83,14 +85,16 @@ class StabilityMap:
     def to_xarray(self) -> Any:
         import xarray as xr
 
-        coords = {"speed_mps": ("speed_mps", self.speeds, {"units": "m/s"}),
-                  "roll_deg": ("roll_deg", np.degrees(self.rolls), {"units": "deg"}),
-                  "mode": ("mode", list(MODE_NAMES))}  # fmt: skip
+        coords = {
+            "speed_mps": ("speed_mps", self.speeds, {"units": "m/s"}),
+            "roll_deg": ("roll_deg", np.degrees(self.rolls), {"units": "deg"}),
+            "mode": ("mode", list(MODE_NAMES)),
+        }
         dims = ("roll_deg", "speed_mps")
         return xr.Dataset(
             {
-                "eigenvalue_real_per_s": (dims + ("mode",), self.eigenvalues.real, {"units": "1/s"}),
-                "eigenvalue_imag_rad_per_s": (dims + ("mode",), self.eigenvalues.imag, {"units": "rad/s"}),
+                "eigenvalue_real_per_s": ((*dims, "mode"), self.eigenvalues.real, {"units": "1/s"}),
+                "eigenvalue_imag_rad_per_s": ((*dims, "mode"), self.eigenvalues.imag, {"units": "rad/s"}),
                 "speed_mode_real_per_s": (dims, self.speed_mode.real, {"units": "1/s"}),
                 "steer_deg": (dims, np.degrees(self.steer), {"units": "deg"}),
                 "steer_torque_Nm": (dims, self.steer_torque, {"units": "N m"}),
@@ -139,8 +143,10 @@ def stability_map(vehicle: Any, speeds: Any, rolls: Any = 0.0, tyre: str = "no-s
     (-0.775342, np.True_)
     """
     if tyre not in TYRE_LAWS:
-        raise ParameterError(f"tyre {tyre!r}: the dynamics supports {', '.join(TYRE_LAWS)} so far "
-                             "(tyre laws with relaxation are not implemented yet)")  # fmt: skip
+        raise ParameterError(
+            f"tyre {tyre!r}: the dynamics supports {', '.join(TYRE_LAWS)} so far "
+            "(tyre laws with relaxation are not implemented yet)"
+        )
     from singletrack.linear.eigen import mode_order
 
     model = vehicle if isinstance(vehicle, WhippleModel) else whipple_model(vehicle)
@@ -175,5 +181,17 @@ def stability_map(vehicle: Any, speeds: Any, rolls: Any = 0.0, tyre: str = "no-s
     vec4 = vec4 * _ISO_STATE_SIGN[:, None]
     bad = status != "ok"
     lam4[bad] = np.nan
-    return StabilityMap(model.name, tyre, v, phi, lam4, vec4, speed_mode, -z[..., 1], -torques[..., 0], err,
-                        status, reason)  # fmt: skip
+    return StabilityMap(
+        model.name,
+        tyre,
+        v,
+        phi,
+        lam4,
+        vec4,
+        speed_mode,
+        0.0 - z[..., 1],
+        0.0 - torques[..., 0],
+        err,
+        status,
+        reason,
+    )

@@ -61,9 +61,19 @@ INDEPENDENT = (3, 5, 6)
 DEPENDENT = (0, 1, 2, 4, 7)
 
 #: bench -> ISO sign of each coordinate of SPEED_NAMES (a half turn about x)
-_ISO_SIGN = {"x": 1.0, "y": -1.0, "yaw": -1.0, "roll": 1.0, "pitch": -1.0, "rear_angle": -1.0,
-             "steer": -1.0, "front_angle": -1.0, "steer_torque": -1.0, "roll_torque": 1.0,
-             "drive_torque": 1.0}  # fmt: skip
+_ISO_SIGN = {
+    "x": 1.0,
+    "y": -1.0,
+    "yaw": -1.0,
+    "roll": 1.0,
+    "pitch": -1.0,
+    "rear_angle": -1.0,
+    "steer": -1.0,
+    "front_angle": -1.0,
+    "steer_torque": -1.0,
+    "roll_torque": 1.0,
+    "drive_torque": 1.0,
+}
 
 
 def to_iso(name: str, value: Any) -> Any:
@@ -93,12 +103,19 @@ def _offsets(layout: tuple) -> dict[str, tuple[int, int, int]]:
 def _gather(layout: tuple, keys: tuple[str, ...]) -> np.ndarray:
     """Flat indices that stack the same-shaped entries ``keys`` along a new body axis."""
     off = _offsets(layout)
-    return np.stack([np.arange(off[k][0], off[k][0] + off[k][1] * off[k][2]).reshape(off[k][1], off[k][2])
-                     for k in keys])  # fmt: skip
+    return np.stack(
+        [np.arange(off[k][0], off[k][0] + off[k][1] * off[k][2]).reshape(off[k][1], off[k][2]) for k in keys]
+    )
 
 
-_STACKED = {"J": ("JB", "JH", "JR", "JF"), "G": ("GB", "GH", "GR", "GF"), "z": ("zB", "zH", "zR", "zF"),
-            "R": ("RB", "RH", "RB", "RH"), "a": ("aB", "aH", "aR", "aF"), "al": ("alB", "alH", "alR", "alF")}
+_STACKED = {
+    "J": ("JB", "JH", "JR", "JF"),
+    "G": ("GB", "GH", "GR", "GF"),
+    "z": ("zB", "zH", "zR", "zF"),
+    "R": ("RB", "RH", "RB", "RH"),
+    "a": ("aB", "aH", "aR", "aF"),
+    "al": ("alB", "alH", "alR", "alF"),
+}
 
 
 def _unflatten(flat: tuple, layout: tuple, shape: tuple[int, ...]) -> dict[str, np.ndarray]:
@@ -109,7 +126,9 @@ def _unflatten(flat: tuple, layout: tuple, shape: tuple[int, ...]) -> dict[str, 
     else:
         arr = np.stack([np.broadcast_to(e, shape) for e in flat], -1)
     off = _offsets(layout)
-    out = {key: arr[..., i : i + rows * cols].reshape(*shape, rows, cols) for key, (i, rows, cols) in off.items()}
+    out = {
+        key: arr[..., i : i + rows * cols].reshape(*shape, rows, cols) for key, (i, rows, cols) in off.items()
+    }
     for name, keys in _STACKED.items():
         if keys[0] in off:
             out[name] = arr[..., _gather(layout, keys)]
@@ -125,8 +144,14 @@ def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 def _unflatten_bias(model: WhippleModel, gen: Any, q: np.ndarray, u: np.ndarray) -> dict[str, np.ndarray]:
     params = [model.p[k] for k in gen.PARAMS]
     if q.ndim == 1 and u.ndim == 1 and model._scalar and not (np.iscomplexobj(q) or np.iscomplexobj(u)):
-        flat = gen.bias(*(float(x) for x in q), *(float(x) for x in u), *(float(x) for x in params),
-                        math.sin, math.cos, math.sqrt)  # fmt: skip
+        flat = gen.bias(
+            *(float(x) for x in q),
+            *(float(x) for x in u),
+            *(float(x) for x in params),
+            math.sin,
+            math.cos,
+            math.sqrt,
+        )
         return _unflatten(flat, gen.BIAS_LAYOUT, ())
     qs = [q[..., i] for i in range(3)]
     us = [u[..., i] for i in range(8)]
@@ -163,12 +188,16 @@ class WhippleModel:
         if scalar:
             args = [float(x) for x in q]
             params = [float(x) for x in params]
-            out = _unflatten(gen.geometry(*args, *params, math.sin, math.cos, math.sqrt),
-                             gen.GEOMETRY_LAYOUT, ())  # fmt: skip
+            out = _unflatten(
+                gen.geometry(*args, *params, math.sin, math.cos, math.sqrt), gen.GEOMETRY_LAYOUT, ()
+            )
             if u is not None:
                 uu = [float(x) for x in u]
-                out.update(_unflatten(gen.bias(*args, *uu, *params, math.sin, math.cos, math.sqrt),
-                                      gen.BIAS_LAYOUT, ()))  # fmt: skip
+                out.update(
+                    _unflatten(
+                        gen.bias(*args, *uu, *params, math.sin, math.cos, math.sqrt), gen.BIAS_LAYOUT, ()
+                    )
+                )
             return out
         qs = [q[..., i] for i in range(3)]
         shape = np.broadcast_shapes(q.shape[:-1], *(np.shape(x) for x in params))
@@ -177,8 +206,7 @@ class WhippleModel:
             u = np.asarray(u)
             us = [u[..., i] for i in range(8)]
             shape = np.broadcast_shapes(shape, u.shape[:-1])
-            out.update(_unflatten(gen.bias(*qs, *us, *params, np.sin, np.cos, np.sqrt), gen.BIAS_LAYOUT,
-                                  shape))  # fmt: skip
+            out.update(_unflatten(gen.bias(*qs, *us, *params, np.sin, np.cos, np.sqrt), gen.BIAS_LAYOUT, shape))
         return out
 
     @functools.cached_property
@@ -207,13 +235,16 @@ class WhippleModel:
         def tensor(ixx: Any, iyy: Any, izz: Any, ixz: Any) -> np.ndarray:
             ixx, iyy, izz, ixz = np.broadcast_arrays(*(np.asarray(a, float) for a in (ixx, iyy, izz, ixz)))
             z = np.zeros_like(ixx)
-            return np.stack([np.stack([ixx, z, ixz], -1), np.stack([z, iyy, z], -1),
-                             np.stack([ixz, z, izz], -1)], -2)  # fmt: skip
+            return np.stack(
+                [np.stack([ixx, z, ixz], -1), np.stack([z, iyy, z], -1), np.stack([ixz, z, izz], -1)], -2
+            )
 
-        return {"B": tensor(p["IBxx"], p["IByy"], p["IBzz"], p["IBxz"]),
-                "H": tensor(p["IHxx"], p["IHyy"], p["IHzz"], p["IHxz"]),
-                "R": tensor(p["IRxx"], p["IRyy"], p["IRxx"], 0.0),
-                "F": tensor(p["IFxx"], p["IFyy"], p["IFxx"], 0.0)}  # fmt: skip
+        return {
+            "B": tensor(p["IBxx"], p["IByy"], p["IBzz"], p["IBxz"]),
+            "H": tensor(p["IHxx"], p["IHyy"], p["IHzz"], p["IHxz"]),
+            "R": tensor(p["IRxx"], p["IRyy"], p["IRxx"], 0.0),
+            "F": tensor(p["IFxx"], p["IFyy"], p["IFxx"], 0.0),
+        }
 
     def _inertias(self, k: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
         local = self._local_inertias
@@ -230,8 +261,15 @@ class WhippleModel:
         masses = np.stack([self._masses[b] for b in "BHRF"], -1)
         return np.stack([local[b] for b in "BHRF"], -3), masses
 
-    def equations(self, q: np.ndarray, u: np.ndarray, steer_torque: Any = 0.0, drive_torque: Any = 0.0,
-                  roll_torque: Any = 0.0, geometry: dict | None = None) -> dict[str, np.ndarray]:  # fmt: skip
+    def equations(
+        self,
+        q: np.ndarray,
+        u: np.ndarray,
+        steer_torque: Any = 0.0,
+        drive_torque: Any = 0.0,
+        roll_torque: Any = 0.0,
+        geometry: dict | None = None,
+    ) -> dict[str, np.ndarray]:
         """Kane's generalised inertia ``M`` (..., 8, 8), forces ``F`` (..., 8), constraints
         ``A`` (..., 5, 8) and their bias ``Ab`` (..., 5) (benchmark signs for the torques)."""
         p = self.p
@@ -268,9 +306,15 @@ class WhippleModel:
         F = np.sum((Jt @ force[..., None])[..., 0] + (Gt @ moment[..., None])[..., 0], -2)
         return {"M": M, "F": F, "A": k["A"], "Ab": k["Ab"][..., 0], "kin": k}
 
-    def accelerations(self, q: np.ndarray, u: np.ndarray, steer_torque: Any = 0.0,
-                      drive_torque: Any = 0.0, roll_torque: Any = 0.0,
-                      geometry: dict | None = None) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+    def accelerations(
+        self,
+        q: np.ndarray,
+        u: np.ndarray,
+        steer_torque: Any = 0.0,
+        drive_torque: Any = 0.0,
+        roll_torque: Any = 0.0,
+        geometry: dict | None = None,
+    ) -> tuple[np.ndarray, np.ndarray]:
         """(du/dt (..., 8), contact forces on the tyres (..., 5): rear x, y, front x, y, z;
         yaw-frame components, benchmark signs) at a state with consistent speeds ``u``.
 
@@ -302,12 +346,15 @@ class WhippleModel:
         against an extra axis of states, e.g. a stack of perturbations)."""
         if self._scalar:
             return self
-        return WhippleModel({k: np.asarray(v)[..., None] if np.ndim(v) else v for k, v in self.p.items()},
-                            self.name)  # fmt: skip
+        return WhippleModel(
+            {k: np.asarray(v)[..., None] if np.ndim(v) else v for k, v in self.p.items()}, self.name
+        )
 
     # ---- configuration --------------------------------------------------------------------
 
-    def pitch(self, roll: Any, steer: Any, guess: Any = 0.0, tol: float = 1e-14, max_iter: int = 30) -> np.ndarray:
+    def pitch(
+        self, roll: Any, steer: Any, guess: Any = 0.0, tol: float = 1e-14, max_iter: int = 30
+    ) -> np.ndarray:
         """The rear frame's pitch (rad, benchmark sign) that puts the front tyre on the ground.
 
         Newton's method, vectorised; works in complex arithmetic too (for complex-step
@@ -325,8 +372,9 @@ class WhippleModel:
         else:  # pragma: no cover - the constraint is smooth and well conditioned
             from singletrack.errors import ConvergenceError
 
-            raise ConvergenceError(f"{self.name}: the front contact constraint did not converge in "
-                                   f"{max_iter} Newton steps")  # fmt: skip
+            raise ConvergenceError(
+                f"{self.name}: the front contact constraint did not converge in {max_iter} Newton steps"
+            )
         # one more step for round-off (and the complex-step derivative)
         q = np.stack([roll, theta, steer], -1)
         k = self.kinematics(q)
@@ -343,12 +391,17 @@ class WhippleModel:
         for b in "BHRF":
             v = np.einsum("...ij,...j->...i", k[f"J{b}"], u)
             om = np.einsum("...ij,...j->...i", k[f"G{b}"], u)
-            T = T + 0.5 * masses[b] * np.sum(v * v, -1) + 0.5 * np.einsum("...i,...ij,...j->...", om, inertia[b], om)
+            T = (
+                T
+                + 0.5 * masses[b] * np.sum(v * v, -1)
+                + 0.5 * np.einsum("...i,...ij,...j->...", om, inertia[b], om)
+            )
             V = V - masses[b] * p["g"] * k[f"z{b}"][..., 0, 0]
         return {"kinetic": T, "potential": V, "total": T + V}
 
-    def contact_normal_loads(self, q: np.ndarray, u: np.ndarray, du: np.ndarray,
-                             forces: np.ndarray) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+    def contact_normal_loads(
+        self, q: np.ndarray, u: np.ndarray, du: np.ndarray, forces: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
         """Rear and front normal loads (N, positive pressing into the ground).
 
         The front one is the multiplier of the front vertical constraint; the rear one closes the
@@ -392,18 +445,23 @@ def whipple_model(vehicle: Any, **overrides: Any) -> WhippleModel:
         rho = {"rhoR": 0.0, "rhoF": 0.0}
         name = vehicle.name
     else:
-        raise ParameterError(f"whipple_model: vehicle {vehicle!r}: expected a BenchmarkParameters, "
-                             "a CorneringVehicle or a vehicle name")  # fmt: skip
+        raise ParameterError(
+            f"whipple_model: vehicle {vehicle!r}: expected a BenchmarkParameters, "
+            "a CorneringVehicle or a vehicle name"
+        )
     rho_over = {key: np.asarray(overrides.pop(key), float) for key in ("rhoR", "rhoF") if key in overrides}
     p: dict[str, np.ndarray] = dict(bike.with_overrides(**overrides))
     if bike.waived and "point_bodies" in bike.waived:
-        raise ParameterError(f"{name}: a point-mass model with wheels of zero radius (e.g. the "
-                             "two-mass-skate) cannot roll on wheels: the nonlinear no-slip model "
-                             "needs rR, rF > 0 and positive masses")  # fmt: skip
+        raise ParameterError(
+            f"{name}: a point-mass model with wheels of zero radius (e.g. the "
+            "two-mass-skate) cannot roll on wheels: the nonlinear no-slip model "
+            "needs rR, rF > 0 and positive masses"
+        )
     for key in ("rR", "rF"):
         if np.any(p[key] <= 0):
-            raise ParameterError(f"{name}: {key} = {p[key]}: the nonlinear model needs wheels of "
-                                 "positive radius")  # fmt: skip
+            raise ParameterError(
+                f"{name}: {key} = {p[key]}: the nonlinear model needs wheels of positive radius"
+            )
     for key, value in rho.items():
         p[key] = np.asarray(rho_over.get(key, value), float)
         radius = p["rR" if key == "rhoR" else "rF"]

@@ -1,0 +1,79 @@
+"""Figures of the nonlinear dynamics: stability maps and simulated motions (read results only)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+from singletrack.dynamics.simulate import SimulationResult
+from singletrack.dynamics.stability import MODE_NAMES, StabilityMap
+
+__all__ = ["simulation_figure", "stability_figure"]
+
+_STYLE = {
+    "weave_1": ("weave", "C0"),
+    "weave_2": ("weave", "C0"),
+    "capsize": ("capsize", "C1"),
+    "castor": ("castor", "C2"),
+}
+
+
+def stability_figure(result: StabilityMap, title: str = "") -> Any:
+    """Real (solid) and |imaginary| (dashed) parts of each mode against speed, one line style per
+    roll of the map; self-stable speeds shaded for the first roll."""
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    v = result.speeds
+    for j, roll in enumerate(result.rolls):
+        alpha = 1.0 if j == 0 else max(0.3, 1.0 - 0.2 * j)
+        suffix = f" (roll {np.degrees(roll):.0f} deg)" if len(result.rolls) > 1 else ""
+        for k, name in enumerate(MODE_NAMES):
+            label, colour = _STYLE[name]
+            ev = result.eigenvalues[j, :, k]
+            ax.plot(
+                v, ev.real, "-", color=colour, alpha=alpha, lw=1.5, label=label + suffix if k != 1 else None
+            )
+            if k != 1:
+                imag = np.where(np.abs(ev.imag) > 0, np.abs(ev.imag), np.nan)
+                ax.plot(v, imag, "--", color=colour, alpha=alpha, lw=0.9)
+    stable = result.stable[0]
+    if stable.any():
+        ax.fill_between(
+            v,
+            0,
+            1,
+            where=stable,
+            color="0.85",
+            transform=ax.get_xaxis_transform(),
+            zorder=0,
+            label="self-stable",
+        )
+    ax.axhline(0, color="k", lw=0.6)
+    lo = np.nanmin(result.eigenvalues.real)
+    ax.set_ylim(max(lo, -15), max(10, float(np.nanmax(np.abs(result.eigenvalues.imag))) * 1.05))
+    ax.set_xlabel("speed (m/s)")
+    ax.set_ylabel("eigenvalue: real (solid), |imag| (dashed) (1/s)")
+    ax.set_title(title or f"{result.vehicle}: nonlinear model linearised ({result.tyre})")
+    ax.legend(fontsize=8, loc="best")
+    fig.tight_layout()
+    return fig
+
+
+def simulation_figure(result: SimulationResult, title: str = "") -> Any:
+    """Roll and steer (deg) and the steer torque (N m) against time."""
+    s = result.signals
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(7, 5), sharex=True)
+    a1.plot(s["time_s"], s["roll_deg"], label="roll (deg)")
+    a1.plot(s["time_s"], s["steer_deg"], label="steer (deg)")
+    a1.set_ylabel("angle (deg, ISO)")
+    a1.legend(fontsize=8)
+    a2.plot(s["time_s"], s["steer_torque_Nm"], color="C3")
+    a2.set_ylabel("steer torque (N m)")
+    a2.set_xlabel("time (s)")
+    a1.set_title(title or f"{result.vehicle} at {result.speed_mps:g} m/s ({result.status})")
+    fig.tight_layout()
+    return fig
