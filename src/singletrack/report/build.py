@@ -47,6 +47,12 @@ def _trials() -> Section:
     return trials_section()
 
 
+def _dynamics() -> Section:
+    from singletrack.report.sections.dynamics import dynamics_section
+
+    return dynamics_section()
+
+
 #: (title, builder) in report order; later capabilities append theirs here.
 SECTION_BUILDERS: list[tuple[str, Callable[[], Section]]] = [
     ("linear model", _linear),
@@ -55,6 +61,7 @@ SECTION_BUILDERS: list[tuple[str, Callable[[], Section]]] = [
     ("trials (seed 000)", _trials),
     ("cornering trim (seed 003)", _trim),
     ("master curves (seed 004)", _master),
+    ("nonlinear dynamics", _dynamics),
 ]
 
 

@@ -1,0 +1,76 @@
+"""The report section of the nonlinear dynamics: straight-running and cornering stability of the
+benchmark bicycle from the nonlinear equations, and a simulated manoeuvre."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from singletrack.dynamics.simulate import SteerTorqueInput, simulate
+from singletrack.dynamics.stability import stability_map
+from singletrack.linear.published import EIGENVALUES, SPEEDS
+from singletrack.report.document import Figure, Section, Table, Text, figure_svg
+from singletrack.report.figures.dynamics import simulation_figure, stability_figure
+
+__all__ = ["dynamics_section"]
+
+
+def dynamics_section() -> Section:
+    """Stability maps of the benchmark (upright and in turns) and a steer-torque step."""
+    items: list = [
+        Text(
+            "<p>The nonlinear no-slip (Carvallo-Whipple) equations of motion with toroidal tyres, "
+            "derived with Kane's method (sympy.physics.mechanics, generated code) and linearised "
+            "by complex step about straight running and steady turns; checked against "
+            "Meijaard et al. (2007), an independent Newton-Euler formulation and the steady "
+            "trim. ISO 8855 signs (roll positive leaning right, steer positive to the left).</p>"
+        )
+    ]
+    upright = stability_map("benchmark", SPEEDS)
+    ev = upright.eigenvalues[0]
+    rows = []
+    for i, v in enumerate(SPEEDS):
+        err = np.max(np.abs(ev[i] - EIGENVALUES[i]) / np.abs(EIGENVALUES[i]))
+        rows.append([f"{v:g}", *(f"{complex(e).real:.6f}{complex(e).imag:+.6f}j" for e in ev[i]), f"{err:.1e}"])
+    items.append(
+        Table(
+            ["speed (m/s)", "weave", "weave", "capsize", "castor", "max relative difference to Table 2"],
+            rows,
+            "Benchmark bicycle, straight running: eigenvalues (1/s) of the linearised nonlinear "
+            "equations against Meijaard et al. (2007) Table 2",
+        )
+    )
+    speeds = np.linspace(0.5, 10.0, 39)
+    turns = stability_map("benchmark", speeds, np.radians([0.0, -10.0, -25.0]))
+    items.append(
+        Figure(
+            figure_svg(stability_figure(turns, "benchmark: straight running and steady turns")),
+            "Eigenvalues against speed, upright (solid colours) and in steady left turns at 10 and 25 "
+            "deg of roll (fainter); shaded: self-stable upright.",
+        )
+    )
+    stable = turns.stable
+    ranges = []
+    for j, roll in enumerate(turns.rolls):
+        s = speeds[stable[j]]
+        ranges.append([f"{np.degrees(roll):.0f}", f"{s.min():.2f}-{s.max():.2f}" if s.size else "none"])
+    items.append(
+        Table(
+            ["roll (deg)", "self-stable speeds on the 0.25 m/s grid (m/s)"],
+            ranges,
+            "Benchmark bicycle: self-stable speed ranges in steady turns (nonlinear model)",
+        )
+    )
+    sim = simulate("benchmark", 5.0, 6.0, steer_torque=SteerTorqueInput("pulse", 0.5, 0.8, 0.3))
+    items.append(
+        Figure(
+            figure_svg(simulation_figure(sim, "benchmark at 5 m/s: a 0.8 N m, 0.3 s steer-torque pulse")),
+            "Hands-free response of the self-stable benchmark to a steer-left torque pulse: "
+            "it steers left, leans right (countersteering) and recovers upright on a new heading.",
+        )
+    )
+    return Section(
+        "Nonlinear dynamics",
+        "dynamics",
+        items,
+        "Meijaard et al. (2007); Kane's method with sympy.physics.mechanics",
+    )

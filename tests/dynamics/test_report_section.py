@@ -1,0 +1,17 @@
+"""The dynamics report section: its Table 2 comparison is at round-off, and it is listed."""
+
+from __future__ import annotations
+
+
+def test_dynamics_section():
+    from singletrack.report.build import SECTION_BUILDERS
+    from singletrack.report.sections.dynamics import dynamics_section
+
+    section = dynamics_section()
+    assert section.anchor == "dynamics"
+    table = section.items[1]
+    errors = [float(row[-1]) for row in table.rows]
+    assert len(errors) == 11 and max(errors) < 1e-8  # Meijaard et al. (2007) Table 2
+    figures = [i for i in section.items if i.kind == "figure"]
+    assert len(figures) == 2 and all("<svg" in f.svg for f in figures)
+    assert "nonlinear dynamics" in [title for title, _ in SECTION_BUILDERS]
