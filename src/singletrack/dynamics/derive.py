@@ -187,48 +187,6 @@ def _function(name: str, keys: tuple[str, ...], exprs: dict, args: list[str], pr
     return lines
 
 
-KANE_PARAMS = (
-    "g", "mB", "mH", "mR", "mF", "IBxx", "IByy", "IBzz", "IBxz", "IHxx", "IHyy", "IHzz", "IHxz",
-    "IRxx", "IRyy", "IFxx", "IFyy",
-)
-
-
-def _kane(exprs: dict) -> dict:
-    """Kane's generalised inertia M (8 x 8) and forces F (8) over all eight speeds, and the
-    constraint bias, as expressions (for the fast one-state path of the simulation):
-    M = sum m J^T J + G^T I G, F = sum J^T (m g e_z - m a) + G^T (T - I alpha - w x I w)."""
-    import sympy as sm
-
-    syms = dict(zip(KANE_PARAMS, sm.symbols(KANE_PARAMS, real=True), strict=True))
-    lam = sm.Symbol("lam", real=True)
-    Ts, Td, Tr = sm.symbols("Ts Td Tr", real=True)
-    u = sm.Matrix(sm.symbols("u1:9", real=True))
-    RB, RH = exprs["RB"], exprs["RH"]
-    s_ax = RB * sm.Matrix([sm.sin(lam), 0, sm.cos(lam)])
-    by = RB[:, 1]
-    ex = sm.Matrix([1, 0, 0])
-    ez = sm.Matrix([0, 0, 1])
-    torques = {"B": -Ts * s_ax + Td * by + Tr * ex, "H": Ts * s_ax, "R": -Td * by, "F": sm.zeros(3, 1)}
-
-    def local(b: str):
-        if b in "RF":
-            return sm.diag(syms[f"I{b}xx"], syms[f"I{b}yy"], syms[f"I{b}xx"])
-        return sm.Matrix([[syms[f"I{b}xx"], 0, syms[f"I{b}xz"]], [0, syms[f"I{b}yy"], 0],
-                          [syms[f"I{b}xz"], 0, syms[f"I{b}zz"]]])
-
-    frames = {"B": RB, "H": RH, "R": RB, "F": RH}
-    M = sm.zeros(8, 8)
-    F = sm.zeros(8, 1)
-    for b in "BHRF":
-        J, G, a, al = exprs[f"J{b}"], exprs[f"G{b}"], exprs[f"a{b}"], exprs[f"al{b}"]
-        m = syms[f"m{b}"]
-        I = frames[b] * local(b) * frames[b].T
-        w = G * u
-        M += m * J.T * J + G.T * I * G
-        F += J.T * (m * syms["g"] * ez - m * a) + G.T * (torques[b] - I * al - w.cross(I * w))
-    return {"M": M, "F": F, "Ab": exprs["Ab"]}
-
-
 def generated_source() -> str:  # pragma: no cover - exercised by the slow regeneration test
     """The text of ``_generated/whipple.py`` (derivation plus common-subexpression printing)."""
     from sympy.printing.pycode import PythonCodePrinter
@@ -249,13 +207,10 @@ def generated_source() -> str:  # pragma: no cover - exercised by the slow regen
         '"""',
         "",
         f"PARAMS = {PARAMS!r}",
-        f"KANE_PARAMS = {KANE_PARAMS!r}",
         "",
     ]
     lines += _function("geometry", GEOMETRY_KEYS, exprs, q_args + list(PARAMS), printer)
     lines += _function("bias", BIAS_KEYS, exprs, q_args + u_args + list(PARAMS), printer)
-    lines += _function("kane", ("M", "F", "Ab"), _kane(exprs),
-                       q_args + u_args + list(PARAMS) + list(KANE_PARAMS) + ["Ts", "Td", "Tr"], printer)
     return "\n".join(lines).rstrip() + "\n"
 
 
