@@ -120,3 +120,30 @@ def test_trim_points_are_equilibria(vehicle):
     assert np.max(np.abs(-eq.torques[..., 0] - r.steer_torque) / (1 + np.abs(r.steer_torque))) < 1e-9
     assert np.max(np.abs(-eq.pitch - r.pitch)) < 1e-10
     assert np.max(np.abs(eq.torques[..., 1])) < 1e-9  # no drive torque holds a no-slip turn
+
+
+def test_hands_free_turns_leave_straight_running_at_the_capsize_speed():
+    """(g, in part) Basu-Mandal, Chatterjee & Papadopoulos (2007): the hands-free circular
+    motions of the benchmark start 'from capsize bifurcation off straight-line motion'. The
+    hands-free steady turn's speed tends to Meijaard et al. (2007) Table 2's capsize speed
+    6.02426201538837 m/s as the roll goes to zero, quadratically in the roll (the family is
+    symmetric in the turn's direction); near the bifurcation the turn is unstable (its
+    capsize-like eigenvalue is small and positive) and the branch bends to lower speeds."""
+    from singletrack.dynamics.linearise import hands_free_speed
+    from singletrack.linear.published import CRITICAL_SPEEDS
+
+    model = whipple_model("benchmark")
+    vc = CRITICAL_SPEEDS["capsize"]
+    errors = []
+    for deg in (2.0, 1.0, 0.5):
+        v = hands_free_speed(model, np.radians(-deg), 5.0, 7.0)
+        errors.append(v - vc)
+        right = hands_free_speed(model, np.radians(deg), 5.0, 7.0)
+        assert abs(right - v) < 1e-9  # mirror symmetry
+    errors = np.array(errors)
+    assert np.all(errors < 0)
+    assert abs(errors[-1]) < 3e-4
+    assert np.allclose(errors[:-1] / errors[1:], 4.0, rtol=0.01)
+    m = stability_map(model, [hands_free_speed(model, np.radians(-1.0), 5.0, 7.0)], np.radians([-1.0]))
+    assert abs(m.steer_torque[0, 0]) < 1e-12
+    assert 0 < m.eigenvalues[0, 0, 2].real < 1e-3

@@ -24,6 +24,7 @@ from singletrack.dynamics.whipple import WhippleModel
 __all__ = [
     "Equilibrium",
     "benchmark_matrices_nonlinear",
+    "hands_free_speed",
     "linearise",
     "reduced_derivative",
     "steady_turn",
@@ -218,3 +219,26 @@ def benchmark_matrices_nonlinear(model: WhippleModel) -> dict[str, np.ndarray]:
     K0 = rows(1.0, 0.0)[..., :2]
     r1 = rows(0.0, 1.0)
     return {"M": Mr, "C1": r1[..., 2:], "K0": K0, "K2": r1[..., :2]}
+
+
+def hands_free_speed(model: WhippleModel, roll: float, low: float, high: float, xtol: float = 1e-13) -> float:
+    """The rear-contact speed (m/s) in [low, high] of the hands-free (zero steer torque) steady
+    turn at ``roll`` (rad), by Brent's method on the steady turn's steer torque.
+
+    Basu-Mandal, Chatterjee & Papadopoulos (2007) trace the families of these circular motions;
+    near straight running one leaves it at the capsize speed.
+    """
+    from scipy.optimize import brentq
+
+    from singletrack.errors import ConvergenceError
+
+    def torque(v: float) -> float:
+        return float(steady_turn(model, v, roll).torques[..., 0])
+
+    ends = torque(low), torque(high)
+    if np.sign(ends[0]) == np.sign(ends[1]):
+        raise ConvergenceError(
+            f"{model.name}: no sign change of the steer torque between {low} and {high} m/s at roll "
+            f"{np.degrees(roll):.3g} deg: no hands-free turn bracketed"
+        )
+    return float(brentq(torque, low, high, xtol=xtol))
