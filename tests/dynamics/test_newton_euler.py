@@ -41,7 +41,7 @@ def test_accelerations_and_contact_forces_agree(vehicle, overrides):
         other = np.array([ne[k] for k in ("roll_acc", "steer_acc", "rear_acc", "yaw_acc", "pitch_acc",
                                           "front_acc", "yaw_rate", "pitch_rate", "front_rate")])  # fmt: skip
         assert np.max(np.abs(kane - other)) < 1e-9 * (1 + np.max(np.abs(other)))
-        rear_load, front_load = model.contact_normal_loads(q, u, du, forces)
+        rear_load, _ = model.contact_normal_loads(q, u, du, forces)
         f_kane = np.array([*forces[:2], -rear_load, *forces[2:]])
         f_ne = np.concatenate([ne["rear_force"], ne["front_force"]])
         assert np.max(np.abs(f_kane - f_ne)) < 1e-9 * np.max(np.abs(f_ne))

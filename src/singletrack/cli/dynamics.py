@@ -153,7 +153,8 @@ def register(app: typer.Typer) -> None:
         steer_torque: Annotated[
             str | None,
             typer.Option(
-                help="step:T_START_s:AMPLITUDE_Nm or pulse:T_START_s:DURATION_s:AMPLITUDE_Nm (ISO: + steers left)"
+                help="step:T_START_s:AMPLITUDE_Nm or pulse:T_START_s:DURATION_s:AMPLITUDE_Nm "
+                "(ISO: + steers left)"
             ),
         ] = None,
         dt: Annotated[float, typer.Option(help="output interval, s")] = 0.01,
