@@ -48,6 +48,7 @@ def test_stability_turn_and_files(run_cli, tmp_path):
     frame = pd.read_csv(csv)
     assert len(frame) == 3 and "capsize_real_per_s" in frame
     assert np.all(frame["steer_deg"] > 0)  # a left turn (a_y > 0) steers left, ISO
+    assert np.all(frame["roll_deg"] < 0) and frame["roll_deg"].nunique() == 3  # and leans left
 
 
 def test_simulate_capsize_rate_in_csv(run_cli, tmp_path):

@@ -139,3 +139,30 @@ def test_outputs_have_units():
     df = r.to_dataframe()
     assert list(df.columns[:2]) == ["time_s", "x_m"]
     assert r.to_dict()["status"] == "ok"
+
+
+def test_unstable_turn_leaves_at_the_predicted_rate():
+    """(d) Where the linearisation says a steady turn is unstable it is left as predicted: the
+    benchmark at 3 m/s and 10 deg of roll has a capsize-like eigenvalue of about +0.27 1/s; after
+    a 1e-9 rad roll perturbation (steer torque held) the simulated roll deviation follows the
+    linearisation's expm(A t) prediction to 1e-4 relative over 20 s, while it grows about 200
+    times (the residual difference scales with the perturbation: nonlinearity)."""
+    from scipy.linalg import expm
+
+    from singletrack.dynamics import steady_turn, whipple_model
+    from singletrack.dynamics.linearise import linearise
+
+    model = whipple_model("benchmark")
+    phi = np.radians(-10.0)
+    eq = steady_turn(model, 3.0, phi)
+    A, _, _ = linearise(model, eq.z, eq.torques)
+    lam = np.linalg.eigvals(A)
+    assert 0.25 < lam.real.max() < 0.3
+    amp = 1e-9
+    r = simulate(model, 3.0, 20.0, roll=phi, perturb={"roll": amp}, rtol=1e-12, atol=1e-16, dt=0.5, events=())
+    t = r.signals["time_s"]
+    ours = np.radians(r.signals["roll_deg"]) - eq.z[0]
+    lin = np.array([(expm(A * ti) @ np.array([amp, 0, 0, 0, 0]))[0] for ti in t])
+    assert lin[-1] / amp > 100
+    late = t >= 5
+    assert np.max(np.abs(ours[late] / lin[late] - 1)) < 1e-4

@@ -71,29 +71,27 @@ def register(app: typer.Typer) -> None:
                     f"{veh.name}: no steady turn at a_y = {lateral_acceleration} m/s^2 for "
                     "some speeds (the trim did not converge)"
                 )
-            result = [
-                stability_map(veh, [v], [phi], tyre) for v, phi in zip(V, np.atleast_1d(r.roll), strict=True)
-            ]
+            rolls = np.atleast_1d(r.roll)
+            parts = [stability_map(veh, [v], [phi], tyre) for v, phi in zip(V, rolls, strict=True)]
             import dataclasses
 
-            first = result[0]
+            fields = (
+                "eigenvalues",
+                "eigenvectors",
+                "speed_mode",
+                "steer",
+                "steer_torque",
+                "jacobian_error",
+                "status",
+                "reason",
+            )
             result = dataclasses.replace(
-                first,
+                parts[0],
                 speeds=V,
-                rolls=np.atleast_1d(r.roll)[:1],
-                **{
-                    f: np.concatenate([getattr(x, f) for x in result], axis=1)
-                    for f in (
-                        "eigenvalues",
-                        "eigenvectors",
-                        "speed_mode",
-                        "steer",
-                        "steer_torque",
-                        "jacobian_error",
-                        "status",
-                        "reason",
-                    )
-                },
+                rolls=np.array([np.nan]),
+                point_roll=rolls[None, :],
+                lateral_acceleration=lateral_acceleration,
+                **{f: np.concatenate([getattr(x, f) for x in parts], axis=1) for f in fields},
             )
         else:
             result = stability_map(veh, V, [math.radians(roll or 0.0)], tyre)
@@ -112,10 +110,7 @@ def register(app: typer.Typer) -> None:
 
             save_figure(stability_figure(result), plot)
         if as_json:
-            payload = result.to_dict()
-            if lateral_acceleration is not None:
-                payload["lateral_acceleration_mps2"] = lateral_acceleration
-            emit_json(payload)
+            emit_json(result.to_dict())
             return
         from rich.table import Table
 
@@ -125,7 +120,12 @@ def register(app: typer.Typer) -> None:
             "speed (m/s)",
             *MODE_NAMES,
             "stable",
-            title=f"{result.vehicle}: eigenvalues (1/s), roll {math.degrees(result.rolls[0]):.3g} deg",
+            title=f"{result.vehicle}: eigenvalues (1/s), "
+            + (
+                f"a_y {lateral_acceleration:g} m/s^2"
+                if result.point_roll is not None
+                else f"roll {math.degrees(result.rolls[0]):.3g} deg"
+            ),
         )
         for i, v in enumerate(result.speeds):
             ev = result.eigenvalues[0, i]

@@ -4,8 +4,9 @@ straight running or steady turns, against speed (x roll), with named modes.
 Modes (bicycles, Meijaard et al. 2007): weave (two slots, the oscillatory pair or its two real
 branches), capsize and castor, named per point by :func:`singletrack.linear.eigen.mode_order`
 on the four eigenvalues of the roll/steer dynamics. In a steady turn the linearisation also has
-the speed mode (the rear wheel rate; one eigenvalue at zero, the turn family's direction),
-reported apart as ``speed`` and left out of the naming.
+the speed mode (the rear wheel rate; one eigenvalue at zero to round-off, the direction of the
+family of turns held by the same torque), reported apart as ``speed_mode`` and left out of the
+naming: it is the eigenvalue of smallest modulus.
 
 Signs: eigenvalues do not depend on axes; the roll of a turn is reported ISO (positive leans
 right, i.e. a right turn), eigenvectors over ISO states (roll, steer, roll rate, steer rate:
@@ -50,6 +51,17 @@ class StabilityMap:
     jacobian_error: np.ndarray
     status: np.ndarray
     reason: np.ndarray
+    #: the roll (rad, ISO) at each point (roll x speed) where it is not the row's ``rolls`` value,
+    #: e.g. maps at a given lateral acceleration (then ``rolls`` holds NaN)
+    point_roll: np.ndarray | None = None
+    lateral_acceleration: float | None = None
+
+    @property
+    def roll_at_points(self) -> np.ndarray:
+        """The roll (rad, ISO) of every point, shape (roll, speed)."""
+        if self.point_roll is not None:
+            return self.point_roll
+        return np.broadcast_to(self.rolls[:, None], self.eigenvalues.shape[:2])
 
     @property
     def stable(self) -> np.ndarray:
@@ -80,6 +92,10 @@ class StabilityMap:
             "speed_mode_eigenvalue_real_per_s": self.speed_mode.real.tolist(),
             "jacobian_error_estimate": float(np.nanmax(self.jacobian_error)),
         }
+        if self.point_roll is not None:
+            out["point_roll_deg"] = np.degrees(self.point_roll).tolist()
+        if self.lateral_acceleration is not None:
+            out["lateral_acceleration_mps2"] = self.lateral_acceleration
         return out
 
     def to_xarray(self) -> Any:
@@ -99,6 +115,7 @@ class StabilityMap:
                 "steer_deg": (dims, np.degrees(self.steer), {"units": "deg"}),
                 "steer_torque_Nm": (dims, self.steer_torque, {"units": "N m"}),
                 "stable": (dims, self.stable),
+                "point_roll_deg": (dims, np.degrees(self.roll_at_points), {"units": "deg"}),
                 "status": (dims, self.status.astype(str)),
                 "reason": (dims, self.reason.astype(str)),
             },
@@ -110,8 +127,8 @@ class StabilityMap:
         """One row per (roll, speed) point, one column per mode's real and imaginary part."""
         import pandas as pd
 
-        R, V = np.meshgrid(np.degrees(self.rolls), self.speeds, indexing="ij")
-        data: dict[str, Any] = {"roll_deg": R.ravel(), "speed_mps": V.ravel()}
+        V = np.broadcast_to(self.speeds, self.eigenvalues.shape[:2])
+        data: dict[str, Any] = {"roll_deg": np.degrees(self.roll_at_points).ravel(), "speed_mps": V.ravel()}
         for k, name in enumerate(MODE_NAMES):
             data[f"{name}_real_per_s"] = self.eigenvalues[..., k].real.ravel()
             data[f"{name}_imag_rad_per_s"] = self.eigenvalues[..., k].imag.ravel()
@@ -169,8 +186,9 @@ def stability_map(vehicle: Any, speeds: Any, rolls: Any = 0.0, tyre: str = "no-s
         status[~upright], reason[~upright] = eq.status, eq.reason
     A, _, err = linearise(model, z, torques)
     lam, vec = np.linalg.eig(A)
-    # the speed mode: the eigenvalue whose eigenvector lies most along the rear wheel rate
-    k_speed = np.argmax(np.abs(vec[..., 4, :]) / np.linalg.norm(vec[..., :4, :], axis=-2).clip(1e-300), -1)
+    # the speed mode: the family of equilibria (any speed, with its torque held) makes one
+    # eigenvalue zero to round-off in this conservative model; take the smallest in modulus
+    k_speed = np.argmin(np.abs(lam), -1)
     speed_mode = np.take_along_axis(lam, k_speed[..., None], -1)[..., 0]
     keep = np.argsort(np.arange(5) == k_speed[..., None], -1, kind="stable")[..., :4]
     lam4 = np.take_along_axis(lam, keep, -1)
