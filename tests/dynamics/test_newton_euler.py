@@ -45,3 +45,20 @@ def test_accelerations_and_contact_forces_agree(vehicle, overrides):
         f_kane = np.array([*forces[:2], -rear_load, *forces[2:]])
         f_ne = np.concatenate([ne["rear_force"], ne["front_force"]])
         assert np.max(np.abs(f_kane - f_ne)) < 1e-9 * np.max(np.abs(f_ne))
+
+
+def test_one_state_path_equals_the_array_path():
+    """The simulation's one-state float path (speeds_and_accelerations) and the vectorised array
+    path give the same speeds, accelerations and contact forces to round-off."""
+    model = whipple_model("sharp-limebeer-tourer")
+    rng = np.random.default_rng(3)
+    for _ in range(5):
+        roll, steer = rng.uniform(-1, 1), rng.uniform(-1, 1)
+        q = np.array([roll, float(model.pitch(roll, steer)), steer])
+        ui, torques = rng.normal(0, 1, 3) * np.array([1.0, 20.0, 2.0]), rng.normal(0, 3, 3)
+        u1, du1, f1 = model.speeds_and_accelerations(q, ui, *torques)
+        u = model.dependent_speeds(q[None], ui[None])
+        du, f = model.accelerations(q[None], u, *torques[:, None])
+        assert np.allclose(u1, u[0], rtol=1e-13, atol=1e-12)
+        assert np.allclose(du1, du[0], rtol=1e-12, atol=1e-10)
+        assert np.allclose(f1, f[0], rtol=1e-12, atol=1e-9)

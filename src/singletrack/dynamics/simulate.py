@@ -214,6 +214,7 @@ def simulate(
     pitch0 = float(model.pitch(z[0], z[1], float(eq.pitch)))
     s0 = np.array([0.0, 0.0, 0.0, z[0], pitch0, 0.0, z[1], 0.0, z[2], z[4], z[3]])
     extra = steer_torque or SteerTorqueInput()
+    fast = model._scalar  # the one-state float path (same equations, fewer array operations)
 
     def torques(t: float) -> tuple[float, float, float]:
         return (T0[0] - extra(t), T0[1], T0[2])  # ISO steer torque -> benchmark: flip
@@ -222,9 +223,12 @@ def simulate(
         t: float, s: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         q = s[[3, 4, 6]]
+        Ts, Td, Tr = torques(t)
+        if fast:
+            u, du, forces = model.speeds_and_accelerations(q, s[8:11], Ts, Td, Tr)
+            return q, u, du, forces
         geometry = model.kinematics(q)
         u = model.dependent_speeds(q, s[8:11], geometry)
-        Ts, Td, Tr = torques(t)
         du, forces = model.accelerations(q, u, Ts, Td, Tr, geometry)
         return q, u, du, forces
 

@@ -332,6 +332,73 @@ class WhippleModel:
         sol = np.linalg.solve(K, rhs[..., None])[..., 0]
         return sol[..., :8], -sol[..., 8:]
 
+    @functools.cached_property
+    def _fast(self) -> dict[str, Any]:
+        """Constants and gather indices of the one-state float path (:meth:`speeds_and_accelerations`)."""
+        gen = _generated()
+        Iloc, m = self._stacked_constants
+        lam = float(self.p["lam"])
+        go, bo = _offsets(gen.GEOMETRY_LAYOUT), _offsets(gen.BIAS_LAYOUT)
+
+        def block(off: dict, key: str) -> np.ndarray:
+            i, r, c = off[key]
+            return np.arange(i, i + r * c).reshape(r, c)
+
+        return {
+            "params": [float(self.p[k]) for k in gen.PARAMS],
+            "Iloc": Iloc,
+            "m": m,
+            "gez": np.array([0.0, 0.0, float(self.p["g"])]),
+            "axis": np.array([np.sin(lam), 0.0, np.cos(lam)]),
+            "J": _gather(gen.GEOMETRY_LAYOUT, _STACKED["J"]),
+            "G": _gather(gen.GEOMETRY_LAYOUT, _STACKED["G"]),
+            "R": _gather(gen.GEOMETRY_LAYOUT, _STACKED["R"]),
+            "A": block(go, "A"),
+            "a": _gather(gen.BIAS_LAYOUT, _STACKED["a"])[..., 0],
+            "al": _gather(gen.BIAS_LAYOUT, _STACKED["al"])[..., 0],
+            "Ab": block(bo, "Ab")[:, 0],
+        }
+
+    def speeds_and_accelerations(self, q: np.ndarray, ui: np.ndarray, steer_torque: float = 0.0,
+                                 drive_torque: float = 0.0, roll_torque: float = 0.0
+                                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # fmt: skip
+        """One state, floats: (all eight speeds, their rates, contact forces); the same equations
+        as :meth:`dependent_speeds` and :meth:`accelerations` with fewer array operations (the
+        simulation's right-hand side)."""
+        gen = _generated()
+        c = self._fast
+        qq = [float(x) for x in q]
+        flat = np.array(gen.geometry(*qq, *c["params"], math.sin, math.cos, math.sqrt))
+        A = flat[c["A"]]
+        u = np.empty(8)
+        u[list(INDEPENDENT)] = ui
+        u[list(DEPENDENT)] = np.linalg.solve(A[:, list(DEPENDENT)], -(A[:, list(INDEPENDENT)] @ ui))
+        J, G, R = flat[c["J"]], flat[c["G"]], flat[c["R"]]
+        fb = np.array(gen.bias(*qq, *u.tolist(), *c["params"], math.sin, math.cos, math.sqrt))
+        a, al, Ab = fb[c["a"]], fb[c["al"]], fb[c["Ab"]]
+        I = R @ c["Iloc"] @ R.transpose(0, 2, 1)
+        om = G @ u
+        Iom = (I @ om[:, :, None])[:, :, 0]
+        s = R[0] @ c["axis"]
+        by = R[0][:, 1]
+        torques = np.zeros((4, 3))
+        torques[0] = -steer_torque * s + drive_torque * by
+        torques[0, 0] += roll_torque
+        torques[1] = steer_torque * s
+        torques[2] = -drive_torque * by
+        m = c["m"]
+        force = m[:, None] * (c["gez"] - a)
+        moment = torques - (I @ al[:, :, None])[:, :, 0] - _cross(om, Iom)
+        Jt, Gt = J.transpose(0, 2, 1), G.transpose(0, 2, 1)
+        M = (Jt @ (J * m[:, None, None]) + Gt @ I @ G).sum(0)
+        F = (Jt @ force[:, :, None] + Gt @ moment[:, :, None]).sum(0)[:, 0]
+        K = np.zeros((13, 13))
+        K[:8, :8] = M
+        K[:8, 8:] = A.T
+        K[8:, :8] = A
+        sol = np.linalg.solve(K, np.concatenate([F, -Ab]))
+        return u, sol[:8], -sol[8:]
+
     def reduced_mass_matrix(self, q: np.ndarray, u: np.ndarray) -> np.ndarray:
         """Kane's mass matrix in the independent speeds, T^T M T (..., 3, 3)."""
         e = self.equations(q, u)
