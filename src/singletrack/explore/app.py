@@ -332,12 +332,17 @@ class Explorer:
         self.load(m.load_design(name))
 
     def _on_upload(self) -> None:
+        self.receive_upload(self.upload.filename, self.upload.value)
+
+    def receive_upload(self, filename: str | None, value: str | None) -> None:
+        """Load an uploaded file: ``value`` is its content in base64, as FileInput sends it."""
+        name = filename or "upload"
         try:
-            content = base64.b64decode(self.upload.value or "", validate=True)
+            content = base64.b64decode(value or "", validate=True)
         except (binascii.Error, ValueError):
-            raise DataFormatError(f"{self.upload.filename}: the upload did not arrive intact; "
-                                  "expected a file's base64 content") from None  # fmt: skip
-        design = m.design_from_upload(self.upload.filename or "upload", content)
+            raise DataFormatError(f"{name}: the upload did not arrive intact; expected a "
+                                  "file's base64 content") from None  # fmt: skip
+        design = m.design_from_upload(name, content)
         self.syncing = True
         try:
             self.select.value = ""
@@ -445,7 +450,8 @@ class Explorer:
 
             self.doc.add_next_tick_callback(lambda: self._guard(lambda: self._view("steady", draw)))
 
-        _executor().submit(work).add_done_callback(done)
+        # start once this tick's patches (the fast views) are on their way to the browser
+        self.doc.add_next_tick_callback(lambda: _executor().submit(work).add_done_callback(done))
 
     def _draw_steady(self, s: m.SteadyView) -> None:
         for key, column in (("steer", "steer_deg"), ("torque", "steer_torque_Nm")):
