@@ -124,8 +124,8 @@ def test_missing_bokeh_says_how_to_install(monkeypatch):
 
 
 def test_command_line_errors_are_one_line(capsys):
-    from singletrack.explore.__main__ import main
+    from singletrack.cli import main
 
-    assert main(["no-such-bike", "--port", "0"]) == 2
+    assert main(["explore", "no-such-bike", "--port", "0"]) == 2
     err = capsys.readouterr().err
     assert err.startswith("singletrack: error: vehicle 'no-such-bike'") and err.count("\n") == 1

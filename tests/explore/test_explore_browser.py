@@ -1,6 +1,6 @@
 """The explorer in a real browser: Debian's headless chromium driven by Selenium (chromedriver).
 
-Starts ``python -m singletrack.explore`` (the ``singletrack explore`` verb) on a free loopback
+Starts ``singletrack explore`` on a free loopback
 port, loads the page, moves the trail slider through BokehJS's model API, and checks that the
 plotted weave speed becomes what ``singletrack critical-speeds`` prints for a vehicle file with
 that trail; uploads a broken file and reads the CLI's message in the page; checks that the page
@@ -42,6 +42,9 @@ pytestmark = pytest.mark.skipif(
     reason="Debian's chromium and chromium-driver are not installed (apt-get install chromium "
     "chromium-driver); the browser test needs them",
 )
+
+# the console script `singletrack`, run with this interpreter
+CLI = "import sys; from singletrack.cli import main; sys.exit(main(sys.argv[1:]))"
 
 FLAGS = ("--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
          "--disable-background-networking", "--disable-component-update", "--disable-sync",
@@ -95,9 +98,9 @@ def server():
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(
         [str(Path(singletrack.__file__).parents[1]), os.environ.get("PYTHONPATH", "")]))  # fmt: skip
     env.pop("BOKEH_RESOURCES", None)
-    proc = subprocess.Popen([sys.executable, "-m", "singletrack.explore", "benchmark", "--port",
-                             str(port)], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                            text=True, env=env)  # fmt: skip
+    command = [sys.executable, "-c", CLI, "explore", "benchmark", "--port", str(port)]
+    proc = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                            env=env)  # fmt: skip
     lines: queue.Queue[str] = queue.Queue()
     threading.Thread(target=lambda: [lines.put(x) for x in proc.stdout], daemon=True).start()
     url = None

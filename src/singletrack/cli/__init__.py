@@ -24,6 +24,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "singletrack.cli.master",
     "singletrack.cli.trials",
     "singletrack.cli.report",
+    "singletrack.cli.explore",
 )
 
 

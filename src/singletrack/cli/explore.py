@@ -1,8 +1,4 @@
-"""The ``explore`` verb: ``singletrack explore [VEHICLE] [--port N] [--host H]``.
-
-Ready for ``src/singletrack/cli/explore.py`` (``register(app)``); until the CLI has that layout,
-``python -m singletrack.explore`` runs the same verb.
-"""
+"""CLI verb of the local web app: ``singletrack explore [VEHICLE] [--port N] [--host H]``."""
 
 from __future__ import annotations
 
