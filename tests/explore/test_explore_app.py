@@ -97,8 +97,20 @@ def test_steady_drawing_and_its_errors(explorer):
     explorer._draw_steady(m.steady_view(explorer.design, (3.0, 5.0), 2.0, points=5))
     assert explorer.std["torque"].data["label"] == ["3 m/s", "5 m/s"]
     assert len(explorer.std["comps"].data["ys"]) == 9
+    explorer.tabs.active = 2
     explorer.turn_speeds.value = "fast"
     assert "turning speeds" in explorer.message.text
+
+
+def test_hidden_tabs_are_drawn_when_shown(explorer):
+    assert explorer.bal["curves"].data["speed_mps"] == []  # not shown yet: not computed
+    explorer.sliders["trail_m"].value = 0.1
+    explorer._apply_pending()
+    explorer.tabs.active = 1
+    expected = m.balance_view(m.apply_control(m.load_design("benchmark"), "trail_m", 0.1), 10.0)
+    assert list(explorer.bal["curves"].data["rear_full_b_u"]) == list(
+        expected.columns["rear_full_b_u"])
+    assert "crossover" in explorer.bal["summary"][0].text
 
 
 def test_server_binds_loopback_and_fails_early():

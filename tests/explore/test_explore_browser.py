@@ -50,18 +50,16 @@ FLAGS = ("--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-
          "--disable-background-networking", "--disable-component-update", "--disable-sync",
          "--window-size=1440,1180")  # fmt: skip
 
-# set a model's value and wait for the named data sources to change (times in ms)
+# set a model's value; wait for a data source to change (ms from the move, in the browser)
 MOVE_JS = """
-const [name, value, fast, slow, done] = arguments;
+const [name, value, source, attr, done] = arguments.length === 5 ? arguments
+  : [arguments[0], arguments[1], arguments[2], "value", arguments[3]];
 const doc = Bokeh.documents[0];
-const a = doc.get_model_by_name(fast), b = doc.get_model_by_name(slow);
-const t0 = performance.now(); const out = {fast_ms: null, slow_ms: null};
-const finish = () => { if (out.fast_ms !== null && out.slow_ms !== null) done(out); };
-a.properties.data.change.connect(() => {
-  if (out.fast_ms === null) { out.fast_ms = performance.now() - t0; finish(); } });
-b.properties.data.change.connect(() => {
-  if (out.slow_ms === null) { out.slow_ms = performance.now() - t0; finish(); } });
-doc.get_model_by_name(name).value = value;
+const s = doc.get_model_by_name(source);
+const t0 = performance.now(); let fired = false;
+s.properties.data.change.connect(() => {
+  if (!fired) { fired = true; done(performance.now() - t0); } });
+doc.get_model_by_name(name)[attr] = value;
 """
 
 
@@ -147,8 +145,7 @@ def browser(server):
         _wait(lambda: driver.execute_script(
             "const d = window.Bokeh && Bokeh.documents[0];"
             "const s = d && d.get_model_by_name('weave_speeds');"
-            "const t = d && d.get_model_by_name('steady_curves');"
-            "return !!(s && s.data.speed_mps.length && t && t.data.xs.length)"),
+            "return !!(s && s.data.speed_mps.length)"),
             timeout=90, what="the page's first plots")  # fmt: skip
         yield driver
     finally:
@@ -174,17 +171,21 @@ def test_page_is_served_from_the_package(server, browser):
     assert _severe(browser) == []
 
 
+def _show_tab(driver, index: int, source: str) -> None:
+    """Show a tab and wait for its plots (a tab is drawn when shown)."""
+    driver.execute_async_script(MOVE_JS, "tabs", index, source, "active")
+
+
 def test_trail_slider_moves_the_weave_speed(browser, tmp_path, capsys, record_property):
-    """The plotted weave speed follows the trail as `singletrack critical-speeds` gives it."""
+    """The plotted weave speed follows the trail as `singletrack critical-speeds` gives it;
+    the update times of each tab after a slider move are measured with that tab shown."""
     bike = load_vehicle("benchmark")
     before = _data(browser, "weave_speeds", "speed_mps")
     assert max(before) == pytest.approx(4.292383, abs=1e-6)  # Meijaard et al. (2007)
-    fast, slow = [], []
-    trails = (0.10, 0.09, 0.07, 0.06, 0.05)
-    for trail in trails:
-        t = browser.execute_async_script(MOVE_JS, "trail_m", trail, "weave_speeds", "steady_curves")
-        fast.append(t["fast_ms"])
-        slow.append(t["slow_ms"])
+    times: dict[str, list[float]] = {"stability": [], "balance": [], "steady": []}
+    for trail in (0.10, 0.09, 0.07, 0.06, 0.05):
+        times["stability"].append(browser.execute_async_script(MOVE_JS, "trail_m", trail,
+                                                               "weave_speeds"))  # fmt: skip
         # the same trail through the command line: a vehicle file with c changed
         path = tmp_path / f"trail-{trail}.toml"
         write_toml(bike.replace(c=trail), path)
@@ -196,19 +197,24 @@ def test_trail_slider_moves_the_weave_speed(browser, tmp_path, capsys, record_pr
     assert plotted[0] != pytest.approx(max(before), rel=1e-3)  # it did move
     summary = _model(browser, "stability_summary_0", "text")
     assert f"weave {expected[0]:.3f} m/s" in summary
-    report = {"stability_balance_ms": fast, "steady_ms": slow,
-              "stability_balance_median_ms": statistics.median(fast),
-              "steady_median_ms": statistics.median(slow)}  # fmt: skip
-    record_property("explore_update_times", report)
-    print(f"\nexplore update after a slider move: stability+balance median "
-          f"{report['stability_balance_median_ms']:.0f} ms {fast}, steady turning median "
-          f"{report['steady_median_ms']:.0f} ms {slow}")  # fmt: skip
-    if os.environ.get("SINGLETRACK_EXPLORE_TIMING") == "strict":
-        assert report["stability_balance_median_ms"] < 200
-        assert report["steady_median_ms"] < 1000
     SCREENSHOT.parent.mkdir(exist_ok=True)
     browser.save_screenshot(str(SCREENSHOT))
     assert SCREENSHOT.stat().st_size > 10_000
+    for tab, source in ((1, "balance_authority"), (2, "steady_curves")):
+        _show_tab(browser, tab, source)
+        name = ("stability", "balance", "steady")[tab]
+        for trail in (0.06, 0.07, 0.09, 0.10, 0.08):
+            times[name].append(browser.execute_async_script(MOVE_JS, "trail_m", trail, source))
+    browser.save_screenshot(str(SCREENSHOT.with_name("explore-steady.png")))
+    _show_tab(browser, 0, "weave_speeds")
+    assert max(_data(browser, "weave_speeds", "speed_mps")) == pytest.approx(4.292383, abs=1e-6)
+    medians = {k: statistics.median(v) for k, v in times.items()}
+    record_property("explore_update_ms", {"medians": medians, "all": times})
+    print("\nexplore update after a slider move (ms, median and all): " + "; ".join(
+        f"{k} {medians[k]:.0f} {[round(x) for x in v]}" for k, v in times.items()))  # fmt: skip
+    if os.environ.get("SINGLETRACK_EXPLORE_TIMING") == "strict":
+        assert medians["stability"] < 200 and medians["balance"] < 200
+        assert medians["steady"] < 1000
     assert _severe(browser) == []
 
 
@@ -235,8 +241,8 @@ def test_broken_upload_shows_the_cli_message(browser, tmp_path, capsys):
     assert shown.replace("&#x27;", "'").replace("&quot;", '"') == cli_message
     assert "broken.toml" in shown and "benchmark.w" in shown
     # the server still answers: the vehicle is unchanged and a slider still updates the plots
-    t = browser.execute_async_script(MOVE_JS, "trail_m", 0.08, "weave_speeds", "steady_curves")
-    assert t["fast_ms"] is not None
+    assert browser.execute_async_script(MOVE_JS, "trail_m", 0.1, "weave_speeds") > 0
+    browser.execute_async_script(MOVE_JS, "trail_m", 0.08, "weave_speeds")
     assert max(_data(browser, "weave_speeds", "speed_mps")) == pytest.approx(4.292383, abs=1e-6)
     assert _severe(browser) == []
 

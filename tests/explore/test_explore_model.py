@@ -213,4 +213,5 @@ def test_views_to_dict_are_json_ready():
     d = m.load_design("benchmark")
     for view in (m.stability_view(d, 5.0, points=11), m.balance_view(d, 5.0, points=5),
                  m.steady_view(d, (4.0,), 1.0, points=3)):  # fmt: skip
-        assert json.loads(json.dumps(view.to_dict()))
+        text = json.dumps(view.to_dict(), allow_nan=False)
+        assert json.loads(text).keys() == view.to_dict().keys()

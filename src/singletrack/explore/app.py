@@ -1,9 +1,10 @@
 """The explorer's Bokeh document: controls on the left, three tabs of plots on the right.
 
 Every computation is in :mod:`singletrack.explore.model`; this module wires widgets to it.
-A slider move applies the change to the current vehicle and redraws the stability and balance
-tabs in the same server tick; the steady-turning tab follows in the next tick, so the fast views
-never wait for the trim. Slider events that arrive while an update runs are coalesced.
+A slider move applies the change to the current vehicle and redraws the tab shown; the other
+tabs are redrawn when they are shown (a browser redraws a hidden plot whose data change, which
+would cost every update). The steady-turning trim runs in a worker thread so the server stays
+responsive. Slider events that arrive while an update runs are coalesced.
 
 Any error (an unphysical slider value, a broken upload) becomes a message in the page; the
 server keeps running. Messages are HTML-escaped (an uploaded file's name or content never
@@ -41,6 +42,7 @@ COMPONENT_LABELS = {
     "W": "W: front-assembly weight", "C": "C: front-assembly centrifugal",
     "T_omega": "T_omega: gyroscopic",
 }  # fmt: skip
+TABS = ("stability", "balance", "steady")
 BIG = 1e6  # extent of bands and marker lines (they do not drive the axes' ranges)
 
 DOWNLOAD_JS = """
@@ -114,15 +116,17 @@ class Explorer:
         self.max_lateral = Spinner(title="max lateral acceleration (m/s²)", low=0.1, high=30.0,
                                    step=0.1, value=4.0, name="max_lateral_mps2", width=160)  # fmt: skip
         self.geometry_box = column(name="geometry_sliders")
-        self.parameter_box = column(name="parameter_sliders", height=360,
-                                    styles={"overflow-y": "auto"})  # fmt: skip
+        self.parameter_box = column(name="parameter_sliders", height=360, width=330,
+                                    styles={"overflow-y": "auto", "overflow-x": "hidden"})  # fmt: skip
 
         stability, self.stab = self._stability_tab()
         balance, self.bal = self._balance_tab()
         steady, self.std = self._steady_tab()
-        tabs = Tabs(tabs=[TabPanel(child=stability, title="stability"),
-                          TabPanel(child=balance, title="balance"),
-                          TabPanel(child=steady, title="steady turning")], name="tabs")  # fmt: skip
+        self.tabs = tabs = Tabs(tabs=[TabPanel(child=stability, title="stability"),
+                                      TabPanel(child=balance, title="balance"),
+                                      TabPanel(child=steady, title="steady turning")],
+                                name="tabs")  # fmt: skip
+        self.stale: set[str] = set(TABS)
         controls = column(
             self.select, self.upload, row(self.download, self.undo), self.message,
             row(self.speed_range, self.max_lateral), self.turn_speeds,
@@ -136,6 +140,7 @@ class Explorer:
         self.select.on_change("value", lambda attr, old, new: self._guard(self._on_select))
         self.upload.on_change("value", lambda attr, old, new: self.doc.add_next_tick_callback(
             lambda: self._guard(self._on_upload)))  # fmt: skip
+        self.tabs.on_change("active", lambda attr, old, new: self._guard(self._refresh_shown))
         self.undo.on_event("button_click", lambda event: self._guard(self._on_undo))
         self.download.on_event("button_click", lambda event: self._guard(self._on_download))
         self.speed_range.on_change("value", lambda attr, old, new: self._guard(self.refresh))
@@ -157,7 +162,7 @@ class Explorer:
         capsize = ColumnDataSource({"speed_mps": [], "y0": [], "y1": []}, name="capsize_speeds")
         bands = ColumnDataSource({"left": [], "right": [], "bottom": [], "top": []},
                                  name="stable_bands")  # fmt: skip
-        fig = figure(height=480, width=760, title="eigenvalues against speed (Meijaard et al. 2007)",
+        fig = figure(height=480, width=900, title="eigenvalues against speed (Meijaard et al. 2007)",
                      x_axis_label="speed v (m/s); negative: run backwards",
                      y_axis_label="eigenvalue (1/s): real part solid, imaginary dashed",
                      tools="pan,wheel_zoom,box_zoom,reset,save", name="stability_plot")  # fmt: skip
@@ -184,8 +189,7 @@ class Explorer:
         fig.add_layout(Span(location=0, dimension="width", line_color="black", line_width=1))
         fig.x_range = DataRange1d(renderers=renderers)
         fig.y_range = DataRange1d(renderers=renderers)
-        fig.legend.location = "bottom_left"
-        fig.legend.click_policy = "hide"
+        _legend_outside(fig)
         summary = _summary_lines(fig, "stability_summary")
         return fig, {"eigen": eigen, "weave": weave, "capsize": capsize,
                                       "bands": bands, "summary": summary}  # fmt: skip
@@ -196,7 +200,7 @@ class Explorer:
 
         curves = ColumnDataSource({"speed_mps": []}, name="balance_authority")
         cross = ColumnDataSource({"speed_mps": [], "zero": []}, name="crossover_speeds")
-        fig = figure(height=480, width=760,
+        fig = figure(height=480, width=900,
                      title="balance authority b_u against speed (Coller 2025, Eq. 24)",
                      x_axis_label="speed of travel (m/s)", y_axis_label="b_u (rad per rad of steer)",
                      tools="pan,wheel_zoom,box_zoom,reset,save", name="balance_plot")  # fmt: skip
@@ -214,8 +218,7 @@ class Explorer:
         fig.add_layout(Span(location=0, dimension="width", line_color="black", line_width=1))
         fig.x_range = DataRange1d(renderers=renderers)
         fig.y_range = DataRange1d(renderers=renderers)
-        fig.legend.location = "top_left"
-        fig.legend.click_policy = "hide"
+        _legend_outside(fig)
         summary = _summary_lines(fig, "balance_summary")
         return fig, {"curves": curves, "cross": cross, "summary": summary}
 
@@ -234,12 +237,15 @@ class Explorer:
             (torque, "steer torque", "steer torque (N m, + left)"),
             (comps, "steer-torque decomposition", "moment about steer axis (N m)"),
         ):
-            fig = figure(height=360, width=380 if source is not comps else 760, title=title,
+            fig = figure(height=330, width=450 if source is not comps else 900, title=title,
                          x_axis_label="lateral acceleration (m/s², left turn)",
                          y_axis_label=ylabel, tools="pan,wheel_zoom,box_zoom,reset,save")  # fmt: skip
             fig.multi_line("xs", "ys", source=source, line_color="color", line_width=2,
                            legend_field="label")  # fmt: skip
-            fig.legend.location = "top_left"
+            if source is comps:
+                _legend_outside(fig)
+            else:
+                fig.legend.location = "top_left"
             figs.append(fig)
         summary = _summary_lines(figs[2], "steady_summary")
         return column(row(figs[0], figs[1]), figs[2]), {
@@ -273,7 +279,7 @@ class Explorer:
         for control in m.controls_for(design):
             slider = Slider(title=control.label, start=control.start, end=control.end,
                             step=control.step, value=m.read_control(design, control.key),
-                            format="0[.]0000", name=control.key, width=320)  # fmt: skip
+                            format="0[.]0000", name=control.key, width=305)  # fmt: skip
             slider.on_change("value", lambda attr, old, new, key=control.key:
                              self._on_slider(key, new))  # fmt: skip
             self.sliders[control.key] = slider
@@ -363,7 +369,7 @@ class Explorer:
     # views
 
     def refresh(self) -> None:
-        """Redraw stability and balance now and steady turning in the next tick."""
+        """Redraw the tab shown (the others when they are shown)."""
         if self.syncing:
             return
         self.show_message("")
@@ -372,11 +378,24 @@ class Explorer:
                            else d.bicycle.description)  # fmt: skip
         self.title.text = (f"<h2 style='margin:4px 0'>singletrack explore: {html.escape(d.name)}"
                            f"</h2><i>{desc}</i>")  # fmt: skip
-        vmax = float(self.speed_range.value or 10.0)
-        self._view("stability", lambda: self._draw_stability(m.stability_view(d, vmax)))
-        self._view("balance", lambda: self._draw_balance(m.balance_view(d, vmax)))
-        self.generation += 1
-        self._steady(self.generation)
+        self.stale = set(TABS)
+        self._refresh_shown()
+
+    def _refresh_shown(self) -> None:
+        """Redraw the tab on show if the vehicle changed since it was drawn. Hidden tabs wait:
+        a browser redraws a plot whose data change even where it is hidden."""
+        name = TABS[self.tabs.active]
+        if name not in self.stale:
+            return
+        self.stale.discard(name)
+        d, vmax = self.design, float(self.speed_range.value or 10.0)
+        if name == "stability":
+            self._view("stability", lambda: self._draw_stability(m.stability_view(d, vmax)))
+        elif name == "balance":
+            self._view("balance", lambda: self._draw_balance(m.balance_view(d, vmax)))
+        else:
+            self.generation += 1
+            self._steady(self.generation)
 
     def _view(self, name: str, draw: Callable[[], None]) -> None:
         summary = {"stability": self.stab, "balance": self.bal, "steady": self.std}[name]["summary"]
@@ -475,8 +494,8 @@ class Explorer:
             failed = (f"{len(s.failed)} point(s) without a steady turn (gaps): "
                       f"{'; '.join(reasons[:2])}")  # fmt: skip
         _say(self.std["summary"],
-             f"decomposition at {s.decomposition_speed_mps:g} m/s, left turns, ISO signs (+ steers "
-             "left): the rider's torque is minus the sum of the moments on the front assembly",
+             f"at {s.decomposition_speed_mps:g} m/s, left turns, + steers left (ISO); rider's "
+             "torque = -(sum of the moments on the front assembly)",
              failed)  # fmt: skip
 
 
@@ -485,6 +504,13 @@ def _executor() -> concurrent.futures.ThreadPoolExecutor:
     """One worker thread for the trims of every session (the machine's cores stay free for the
     server's own loop)."""
     return concurrent.futures.ThreadPoolExecutor(max_workers=1, thread_name_prefix="trim")
+
+
+def _legend_outside(fig: Any) -> None:
+    legend = fig.legend[0]
+    legend.click_policy = "hide"
+    legend.label_text_font_size = "9pt"
+    fig.add_layout(legend, "right")
 
 
 def _summary_lines(fig: Any, name: str) -> list[Any]:

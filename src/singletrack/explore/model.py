@@ -254,7 +254,7 @@ def _rider(design: Design) -> tuple[str, str]:
     """What the rider-position sliders move: the upper body, or the rear frame with the rider."""
     if design.upper_body is not None:
         return "rider's upper body", "upper"
-    return "rear frame with rider", "B"
+    return "rear frame + rider", "B"
 
 
 def read_control(design: Design, key: str) -> float:
@@ -345,9 +345,9 @@ def controls_for(design: Design) -> list[Control]:
         Control("head_angle_deg", "head angle (deg)", "deg", *_bounds(40.0, 120.0, ha), "geometry"),
         Control("trail_m", "trail c (m)", "m", *_bounds(-0.2, 0.4, p["c"]), "geometry"),
         Control("wheelbase_m", "wheelbase w (m)", "m", *_bounds(0.4 * w, 2.0 * w, w), "geometry"),
-        Control("rider_x_m", f"{what}: mass centre ahead of rear contact (m)", "m",
+        Control("rider_x_m", f"{what}: x of mass centre (m)", "m",
                 *_bounds(-0.3 * w, 1.3 * w, rx), "geometry"),
-        Control("rider_height_m", f"{what}: mass centre height (m)", "m",
+        Control("rider_height_m", f"{what}: height of mass centre (m)", "m",
                 *_bounds(0.05, max(2.5 * rh, 0.5), rh), "geometry"),
     ]  # fmt: skip
     skip = {"w", "c", "lam"} | ({"xB", "zB"} if target == "B" else set())
@@ -384,6 +384,14 @@ def default_speed_range(design: Design) -> float:
     return 60.0 if float(derived_quantities(design.linear_vehicle())["mT"]) > 150.0 else 10.0
 
 
+def _json(values: Any) -> Any:
+    """Numbers for JSON: NaN (a gap in a plot) becomes None."""
+    a = np.asarray(values, float)
+    if a.ndim == 0:
+        return float(a) if np.isfinite(a) else None
+    return [float(x) if np.isfinite(x) else None for x in a]
+
+
 def _split(cs: Any) -> tuple[dict[str, list[Any]], dict[str, list[Any]]]:
     """Forward (v > 0) and backward (v < 0) crossings of one search over [-v_max, v_max]; a
     self-stable range is cut at v = 0 (a bicycle is an inverted pendulum at rest, so none
@@ -403,7 +411,8 @@ class StabilityView:
     """Eigenvalues against speed (forward and backward) with the critical speeds.
 
     ``eigen`` columns: ``speed_mps`` and per mode slot (weave_1, weave_2, capsize, caster)
-    ``<mode>_real_per_s`` and ``<mode>_imag_per_s``. ``forward`` and ``backward``: the weave
+    ``<mode>_real_per_s`` and ``<mode>_imag_per_s`` (NaN at v = 0, where the slots, named for
+    sign(v) lambda, swap: a gap in the plotted lines). ``forward`` and ``backward``: the weave
     and capsize speeds (m/s) and self-stable ranges from :func:`singletrack.critical_speeds`
     on [0, v_max] and [-v_max, 0].
     """
@@ -426,7 +435,7 @@ class StabilityView:
         return self.backward["stable"] + self.forward["stable"]
 
     def to_dict(self) -> dict[str, Any]:
-        return {"eigen": {k: v.tolist() for k, v in self.eigen.items()},
+        return {"eigen": {k: _json(v) for k, v in self.eigen.items()},
                 "forward": self.forward, "backward": self.backward,
                 "speed_range_mps": self.speed_range_mps}  # fmt: skip
 
@@ -449,6 +458,8 @@ def stability_view(design: Design, speed_range_mps: float, points: int = 301) ->
     bike = design.linear_vehicle()
     v = np.linspace(-vmax, vmax, points)
     ev = eigen_sweep(bike, v, vectors=False).eigenvalues
+    # the mode slots are named for sign(v) * lambda, so they swap at v = 0: break the lines there
+    ev[v == 0] = np.nan
     eigen: dict[str, np.ndarray] = {"speed_mps": v}
     for k, mode in enumerate(("weave_1", "weave_2", "capsize", "caster")):
         eigen[f"{mode}_real_per_s"] = ev[:, k].real
@@ -467,7 +478,7 @@ class BalanceView:
     crossover_mps: dict[str, list[float]]
 
     def to_dict(self) -> dict[str, Any]:
-        return {"columns": {k: v.tolist() for k, v in self.columns.items()},
+        return {"columns": {k: _json(v) for k, v in self.columns.items()},
                 "crossover_mps": self.crossover_mps}  # fmt: skip
 
 
@@ -518,8 +529,8 @@ class SteadyView:
     failed: list[tuple[float, float, str]]
 
     def to_dict(self) -> dict[str, Any]:
-        return {"curves": [{k: np.asarray(v).tolist() for k, v in c.items()} for c in self.curves],
-                "components": {k: v.tolist() for k, v in self.components.items()},
+        return {"curves": [{k: _json(v) for k, v in c.items()} for c in self.curves],
+                "components": {k: _json(v) for k, v in self.components.items()},
                 "decomposition_speed_mps": self.decomposition_speed_mps,
                 "failed": self.failed}  # fmt: skip
 
