@@ -60,6 +60,14 @@ def test_unphysical_slider_value_is_a_message_and_reverts(explorer):
     assert explorer.design.bicycle == load_vehicle("benchmark")
 
 
+def test_a_vehicle_file_given_at_start(tmp_path):
+    path = tmp_path / "mine.toml"
+    path.write_text(m.design_toml(m.apply_control(m.load_design("rsb1"), "trail_m", 0.03)))
+    e = Explorer(Document(), m.load_design(path))
+    assert e.select.value == "" and e.design.bicycle["c"] == 0.03
+    assert Explorer(Document(), "sharp-limebeer-tourer").select.value == "sharp-limebeer-tourer"
+
+
 def test_the_page_cannot_name_a_path(explorer, tmp_path):
     explorer.select.value = str(tmp_path / "bike.toml")
     assert "expected one of the built-in vehicles" in explorer.message.text

@@ -73,7 +73,7 @@ def _nan_to_none(a: Any) -> list[Any]:
 class Explorer:
     """One browser session's explorer: its widgets, its vehicle and its callbacks."""
 
-    def __init__(self, doc: Any, vehicle: str) -> None:
+    def __init__(self, doc: Any, vehicle: str | m.Design) -> None:
         from bokeh.layouts import column, row
         from bokeh.models import (
             Button,
@@ -97,9 +97,12 @@ class Explorer:
         self.sliders: dict[str, Any] = {}
         self.title = Div(text="", name="title", sizing_mode="stretch_width")
         self.message = Div(text="", name="message", styles={"color": "#b00020"}, width=330)
-        self.select = Select(title="built-in vehicle", value=vehicle if vehicle in self.choices
-                             else "", options=[("", "(uploaded)")] + [(k, k) for k in
-                                                                     self.choices],
+        design = vehicle if isinstance(vehicle, m.Design) else m.load_design(vehicle)
+        builtin = design.bicycle.source.startswith("built-in:") or (
+            design.cornering is not None and design.cornering.source.startswith("built-in:"))
+        self.select = Select(title="built-in vehicle",
+                             value=design.name if builtin and design.name in self.choices else "",
+                             options=[("", "(from a file)")] + [(k, k) for k in self.choices],
                              name="vehicle", width=330)  # fmt: skip
         self.upload = FileInput(title="upload a .toml or *Benchmark.txt file",
                                 accept=".toml,.txt", name="upload", width=330)  # fmt: skip
@@ -147,8 +150,8 @@ class Explorer:
         self.max_lateral.on_change("value", lambda attr, old, new: self._guard(self.refresh))
         self.turn_speeds.on_change("value", lambda attr, old, new: self._guard(self.refresh))
 
-        self.base = m.load_design(vehicle)
-        self.load(self.base)
+        self.base = design
+        self.load(design)
 
     # ---------------------------------------------------------------------------------------
     # tabs
@@ -531,8 +534,9 @@ def _say(lines: list[Any], *texts: str) -> None:
         line.text_color = "#444444"
 
 
-def make_document(vehicle: str) -> Callable[[Any], None]:
-    """A Bokeh application function: builds one :class:`Explorer` per browser session."""
+def make_document(vehicle: str | m.Design) -> Callable[[Any], None]:
+    """A Bokeh application function: builds one :class:`Explorer` per browser session, each
+    starting from ``vehicle`` (a design read once, or a built-in name)."""
 
     def build(doc: Any) -> None:
         Explorer(doc, vehicle)

@@ -55,7 +55,8 @@ def _origins(host: str, port: int) -> list[str]:
 def build_server(vehicle: str = "benchmark", host: str = "127.0.0.1", port: int = 5006) -> Any:
     """A Bokeh :class:`~bokeh.server.server.Server` for the explorer, not yet started.
 
-    ``vehicle`` is loaded once here, so a bad name or file fails before anything listens.
+    ``vehicle`` is read once here, so a bad name or file fails before anything listens, and
+    every browser session starts from that reading.
     """
     require_bokeh()
     from bokeh.application import Application
@@ -66,13 +67,13 @@ def build_server(vehicle: str = "benchmark", host: str = "127.0.0.1", port: int 
     from singletrack.explore.app import make_document
     from singletrack.explore.model import load_design
 
-    load_design(vehicle)  # fail early, with the CLI's message
+    design = load_design(vehicle)  # read once, before anything listens: the CLI's errors
     if not 0 <= int(port) <= 65535:
         raise ParameterError(f"--port {port}: expected 0 to 65535")
     port = int(port) or free_port(host)
     # BokehJS from the installed package via the server's /static/ route: never a CDN
     settings.resources.set_value("server")
-    app = Application(FunctionHandler(make_document(str(vehicle))))
+    app = Application(FunctionHandler(make_document(design)))
     return Server({"/": app}, address=host, port=port,
                   allow_websocket_origin=_origins(host, port),
                   websocket_max_message_size=MAX_MESSAGE_BYTES,
