@@ -33,7 +33,7 @@ def _weave(e: Explorer) -> list[float]:
 
 def test_first_page_shows_the_benchmark(explorer):
     assert _weave(explorer) == pytest.approx([4.292382536341], abs=1e-9)  # Meijaard et al. 2007
-    assert "weave 4.292 m/s" in explorer.stab["summary"][0].text
+    assert "weave 4.292 m/s" in explorer.stab["summary"].text
     assert "benchmark" in explorer.title.text
     assert set(explorer.sliders) >= {"trail_m", "head_angle_deg", "wheelbase_m", "rider_x_m",
                                      "rider_height_m", "mB", "IHxz", "g"}  # fmt: skip
@@ -118,7 +118,7 @@ def test_hidden_tabs_are_drawn_when_shown(explorer):
     expected = m.balance_view(m.apply_control(m.load_design("benchmark"), "trail_m", 0.1), 10.0)
     assert list(explorer.bal["curves"].data["rear_full_b_u"]) == list(
         expected.columns["rear_full_b_u"])
-    assert "crossover" in explorer.bal["summary"][0].text
+    assert "crossover" in explorer.bal["summary"].text
 
 
 def test_server_binds_loopback_and_fails_early():

@@ -195,7 +195,7 @@ def test_trail_slider_moves_the_weave_speed(browser, tmp_path, capsys, record_pr
         plotted = sorted(x for x in _data(browser, "weave_speeds", "speed_mps") if x > 0)
         assert plotted == pytest.approx(expected, rel=1e-9), (trail, plotted, expected)
     assert plotted[0] != pytest.approx(max(before), rel=1e-3)  # it did move
-    summary = _model(browser, "stability_summary_0", "text")
+    summary = _model(browser, "stability_summary", "text")
     assert f"weave {expected[0]:.3f} m/s" in summary
     SCREENSHOT.parent.mkdir(exist_ok=True)
     browser.save_screenshot(str(SCREENSHOT))

@@ -405,9 +405,7 @@ class Explorer:
         try:
             draw()
         except SingletrackError as exc:
-            _say(summary, f"{name}: {exc}", "")
-            for line in summary:
-                line.text_color = "#b00020"
+            _say(summary, f"{name}: {exc}", color="#b00020")
             self._clear(name)
 
     def _clear(self, name: str) -> None:
@@ -516,22 +514,21 @@ def _legend_outside(fig: Any) -> None:
     fig.add_layout(legend, "right")
 
 
-def _summary_lines(fig: Any, name: str) -> list[Any]:
-    """Two lines of text above a plot, for its numbers (a plot title redraws in the canvas;
-    changing a Div's text would make the browser lay the whole page out again)."""
+def _summary_lines(fig: Any, name: str) -> Any:
+    """A text of two lines above a plot, for its numbers: a plot title redraws in the canvas,
+    whereas changing a Div's text makes the browser lay the whole page out again."""
     from bokeh.models import Title
 
-    lines = [Title(text="", name=f"{name}_{k}", align="left", text_font_size="11pt",
-                   text_font_style="normal") for k in (1, 0)]  # fmt: skip
-    for line in lines:
-        fig.add_layout(line, "above")
-    return lines[::-1]
+    title = Title(text="", name=name, align="left", text_font_size="11pt",
+                  text_font_style="normal", text_line_height=1.3)  # fmt: skip
+    fig.add_layout(title, "above")
+    return title
 
 
-def _say(lines: list[Any], *texts: str) -> None:
-    for line, text in zip(lines, texts, strict=True):
-        line.text = text
-        line.text_color = "#444444"
+def _say(title: Any, *lines: str, color: str = "#444444") -> None:
+    """One property change per update (each change costs the browser a redraw)."""
+    title.text = "\n".join(lines)
+    title.text_color = color
 
 
 def make_document(vehicle: str | m.Design) -> Callable[[Any], None]:
