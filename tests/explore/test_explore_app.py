@@ -52,6 +52,18 @@ def test_slider_move_redraws_and_undo_restores(explorer):
     assert _weave(explorer) == pytest.approx([4.292382536341], abs=1e-9)
 
 
+def test_buttons_answer_events_sent_through_the_document(explorer):
+    """As a browser's click arrives: through the document, which must know the callback."""
+    from bokeh.events import ButtonClick
+
+    explorer.sliders["trail_m"].value = 0.1
+    explorer._apply_pending()
+    explorer.doc.callbacks.trigger_event(ButtonClick(explorer.download))
+    assert "c = 0.1\n" in explorer.toml_source.data["toml"][0]
+    explorer.doc.callbacks.trigger_event(ButtonClick(explorer.undo))
+    assert explorer.design.bicycle["c"] == 0.08
+
+
 def test_unphysical_slider_value_is_a_message_and_reverts(explorer):
     explorer.sliders["IByy"].value = 50.0
     explorer._apply_pending()

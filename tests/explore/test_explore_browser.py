@@ -3,7 +3,8 @@
 Starts ``singletrack explore`` on a free loopback
 port, loads the page, moves the trail slider through BokehJS's model API, and checks that the
 plotted weave speed becomes what ``singletrack critical-speeds`` prints for a vehicle file with
-that trail; uploads a broken file and reads the CLI's message in the page; checks that the page
+that trail; uploads a broken file and reads the CLI's message in the page; downloads the
+vehicle and reads it back; undoes the changes; refuses a path sent by the page; checks that the page
 loads every script from the server itself and logs no console error; saves docs/explore.png;
 stops the server. The update times after each slider move are measured and reported (the
 goals, 200 ms for stability/balance and 1 s for steady turning, are checked only with
@@ -30,7 +31,7 @@ import pytest
 import singletrack
 from singletrack.cli import main as cli_main
 from singletrack.explore.server import free_port
-from singletrack.vehicles import load_vehicle, write_toml
+from singletrack.vehicles import load_vehicle, read_vehicle_file, write_toml
 
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
 CHROMEDRIVER = shutil.which("chromedriver") or "/usr/bin/chromedriver"
@@ -257,3 +258,33 @@ def test_page_cannot_name_a_path(browser, tmp_path):
     assert "expected one of the built-in vehicles" in shown
     assert max(_data(browser, "weave_speeds", "speed_mps")) == pytest.approx(4.292383, abs=1e-6)
     assert _severe(browser) == []
+
+
+def test_download_gives_the_current_vehicle(browser, tmp_path):
+    """The download button saves the vehicle as shown, as a file the CLI reads back."""
+    browser.execute_cdp_cmd("Browser.setDownloadBehavior",
+                            {"behavior": "allow", "downloadPath": str(tmp_path)})  # fmt: skip
+    browser.execute_async_script(MOVE_JS, "trail_m", 0.07, "weave_speeds")
+    _button(browser, "download").click()  # a real click on the page's button
+    path = _wait(lambda: next(iter(tmp_path.glob("*.toml")), None), what="the downloaded file")
+    time.sleep(0.5)  # let the browser finish writing
+    downloaded = read_vehicle_file(path)
+    assert path.name == "benchmark.toml"
+    assert downloaded.values == load_vehicle("benchmark").replace(c=0.07).values
+    # undo: back to the vehicle as loaded
+    _button(browser, "undo").click()
+    _wait(lambda: _model(browser, "trail_m", "value") == 0.08, what="undo")
+    _wait(lambda: max(_data(browser, "weave_speeds", "speed_mps")) == pytest.approx(
+        4.292383, abs=1e-6), what="the benchmark's weave speed again")  # fmt: skip
+    assert _severe(browser) == []
+
+
+def _button(driver, name: str):
+    """The <button> of a Bokeh Button (inside its shadow DOM)."""
+    return driver.execute_script("""
+        const model = Bokeh.documents[0].get_model_by_name(arguments[0]);
+        for (const root of Object.values(Bokeh.index)) {
+            const view = root.owner.get_one ? root.owner.get_one(model) : root.owner.find_one(model);
+            if (view) { return view.shadow_el.querySelector('button'); }
+        }
+        return null;""", name)

@@ -137,7 +137,6 @@ class Explorer:
             Div(text="<b>benchmark parameters</b> (Meijaard et al. 2007; z down)"),
             self.parameter_box, width=350,
         )
-        doc.add_root(column(self.title, row(controls, tabs), name="explorer"))
         doc.title = "singletrack explore"
 
         self.select.on_change("value", lambda attr, old, new: self._guard(self._on_select))
@@ -150,6 +149,9 @@ class Explorer:
         self.max_lateral.on_change("value", lambda attr, old, new: self._guard(self.refresh))
         self.turn_speeds.on_change("value", lambda attr, old, new: self._guard(self.refresh))
 
+        # roots last: a document learns a model's event callbacks when the model joins it
+        doc.add_root(column(self.title, row(controls, tabs), name="explorer"))
+        doc.add_root(self.toml_source)  # not drawn: it carries the download to the page
         self.base = design
         self.load(design)
 
