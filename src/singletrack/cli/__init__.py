@@ -26,6 +26,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "singletrack.cli.dynamics",
     "singletrack.cli.sweep",
     "singletrack.cli.report",
+    "singletrack.cli.explore",
 )
 
 
