@@ -100,13 +100,13 @@ def test_trim_points_are_equilibria(vehicle):
     steady turn solved here has the trim's steer, pitch and steer torque."""
     from singletrack.steady.trim import trim
     from singletrack.tyres.contact import NoSlipContact
-    from singletrack.vehicles.cornering import load_cornering_vehicle
+    from singletrack.vehicles import load_cornering_vehicle
 
     veh = load_cornering_vehicle(vehicle).replace(
         rear_tyre=NoSlipContact(), front_tyre=NoSlipContact(), aero=None
     )
     r = trim(veh, [4.0, 6.0, 20.0], roll=np.radians([-10.0, -30.0, 25.0]))
-    assert np.all(r.status == "converged")
+    assert np.all(r.status == "ok")
     model = whipple_model(veh)
     # the trim's state, converted from ISO: roll keeps its sign, steer flips
     eq = steady_turn(model, r.speed_rear_contact, r.roll)

@@ -65,11 +65,13 @@ def test_buttons_answer_events_sent_through_the_document(explorer):
 
 
 def test_unphysical_slider_value_is_a_message_and_reverts(explorer):
-    explorer.sliders["IByy"].value = 50.0
+    # IBxz = 6 kg m^2 with IBxx = 9.2 and IBzz = 2.8: the inertia is not positive definite
+    # (9.2 * 2.8 < 6^2), a fatal check (a triangle-inequality break would only warn)
+    explorer.sliders["IBxz"].value = 6.0
     explorer._apply_pending()
-    assert "IByy" in explorer.message.text and "kept the last valid vehicle" in explorer.message.text
-    assert explorer.sliders["IByy"].value == load_vehicle("benchmark")["IByy"]
-    assert explorer.design.bicycle == load_vehicle("benchmark")
+    assert "IBxz" in explorer.message.text and "kept the last valid vehicle" in explorer.message.text
+    assert explorer.sliders["IBxz"].value == load_vehicle("benchmark")["IBxz"]
+    assert explorer.design.bicycle == load_vehicle("benchmark").benchmark()
 
 
 def test_a_vehicle_file_given_at_start(tmp_path):
@@ -92,7 +94,7 @@ def test_choosing_a_motorcycle_and_a_steady_kind_vehicle(explorer):
     assert explorer.speed_range.value == 60.0
     assert "upper body" in explorer.sliders["rider_height_m"].title
     explorer.select.value = "mtb-instrumented"
-    assert "steady-kind" in explorer.message.text
+    assert "static wheel loads only" in explorer.message.text
     assert explorer.design.kind == "cornering"  # the motorcycle stays
 
 

@@ -25,7 +25,7 @@ from singletrack.explore import model as m
 from singletrack.linear.validation import validation_model
 from singletrack.steady.trim import COMPONENTS, trim
 from singletrack.vehicles import read_toml, read_vehicle_file
-from singletrack.vehicles.cornering import read_cornering_toml
+from singletrack.vehicles.description import read_cornering_toml
 from singletrack.vehicles.derived import derived_quantities
 
 LIBRARY = Path(str(resources.files("singletrack.vehicles") / "library"))

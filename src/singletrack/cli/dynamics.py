@@ -54,7 +54,7 @@ def register(app: typer.Typer) -> None:
         if roll is not None and lateral_acceleration is not None:
             raise ParameterError("give at most one of --roll and --lateral-acceleration")
         V = parse_range(speeds)
-        from singletrack.vehicles.cornering import load_cornering_vehicle
+        from singletrack.vehicles import load_cornering_vehicle
 
         veh = load_cornering_vehicle(vehicle)
         if lateral_acceleration is not None and lateral_acceleration != 0:
@@ -66,7 +66,7 @@ def register(app: typer.Typer) -> None:
                 V,
                 lateral_acceleration=lateral_acceleration,
             )
-            if not np.all(r.status == "converged"):
+            if not np.all(r.status == "ok"):
                 raise ParameterError(
                     f"{veh.name}: no steady turn at a_y = {lateral_acceleration} m/s^2 for "
                     "some speeds (the trim did not converge)"
@@ -178,7 +178,7 @@ def register(app: typer.Typer) -> None:
             except ValueError:
                 raise ParameterError(f"--perturb {item!r}: expected NAME=VALUE, e.g. roll_rate=0.01") from None
         inp = SteerTorqueInput.parse(steer_torque) if steer_torque else None
-        from singletrack.vehicles.cornering import load_cornering_vehicle
+        from singletrack.vehicles import load_cornering_vehicle
 
         result = simulate(
             load_cornering_vehicle(vehicle), speed, duration, math.radians(roll), changes, inp, dt=dt

@@ -487,7 +487,7 @@ class WhippleModel:
 
 def whipple_model(vehicle: Any, **overrides: Any) -> WhippleModel:
     """The no-slip model of a vehicle: a :class:`BenchmarkParameters`, a
-    :class:`~singletrack.vehicles.cornering.CorneringVehicle` (crown radii kept, an upper body
+    :class:`~singletrack.vehicles.description.Vehicle` (crown radii kept, an upper body
     merged into the rear frame) or a name understood by ``load_cornering_vehicle``.
 
     ``overrides`` replace any of the 25 benchmark parameters or ``rhoR``/``rhoF`` (arrays
@@ -499,7 +499,7 @@ def whipple_model(vehicle: Any, **overrides: Any) -> WhippleModel:
     >>> float(m.p["w"]), float(m.p["rhoF"])
     (1.02, 0.0)
     """
-    from singletrack.vehicles.cornering import CorneringVehicle, load_cornering_vehicle
+    from singletrack.vehicles import CorneringVehicle, load_cornering_vehicle
 
     if isinstance(vehicle, str):
         vehicle = load_cornering_vehicle(vehicle)

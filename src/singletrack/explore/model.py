@@ -25,15 +25,11 @@ from typing import Any
 import numpy as np
 
 from singletrack.errors import DataFormatError, ParameterError, SingletrackError
-from singletrack.vehicles.cornering import (
-    CorneringVehicle,
-    cornering_catalogue,
-    is_cornering_file,
-    load_cornering_vehicle,
-)
+from singletrack.vehicles.description import CorneringVehicle, is_cornering_file
+from singletrack.vehicles.library import cornering_catalogue, load_cornering_vehicle
 from singletrack.vehicles.derived import derived_quantities
 from singletrack.vehicles.io import write_toml
-from singletrack.vehicles.library import load_vehicle
+from singletrack.vehicles.library import as_benchmark, load_vehicle
 from singletrack.vehicles.parameters import (
     BENCHMARK_PARAMETER_NAMES,
     PARAMETER_DESCRIPTIONS,
@@ -157,7 +153,7 @@ def load_design(name_or_path: str | Path) -> Design:
         vehicle = load_cornering_vehicle(key)
         doc = tomllib.loads(Path(path).read_text(encoding="utf-8"))
         return Design(vehicle.bicycle, vehicle, doc)
-    return Design(load_vehicle(key))
+    return Design(as_benchmark(key, "the explorer"))
 
 
 def _safe_filename(filename: str) -> str:
@@ -570,7 +566,7 @@ def steady_view(design: Design, speeds_mps: tuple[float, ...], max_lateral_mps2:
     k = speeds.size // 2
     components = {"lateral_acceleration_mps2": a, "total_Nm": r.steer_torque[k]}
     components.update({f"{c}_Nm": r.components[c][k] for c in COMPONENTS})
-    bad = r.status != "converged"
+    bad = r.status != "ok"
     failed = [(float(V[i, j]), float(A[i, j]), str(r.reason[i, j] or r.status[i, j]))
               for i, j in zip(*np.nonzero(bad), strict=True)]  # fmt: skip
     return SteadyView(curves, components, float(speeds[k]), failed)

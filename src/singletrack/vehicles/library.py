@@ -32,6 +32,7 @@ from singletrack.vehicles.rider import add_rider
 from singletrack.vehicles.static_loads import StaticLoads, read_steady_toml
 
 __all__ = [
+    "cornering_catalogue",
     "RIDER_COMBINATIONS",
     "STRICT",
     "as_benchmark",
@@ -85,6 +86,11 @@ def _catalogue() -> dict[str, tuple[str, Path]]:
     for name, (_, rider_file) in RIDER_COMBINATIONS.items():
         found[name] = ("benchmark", lib / "bicycleparameters" / rider_file)
     return found
+
+
+def cornering_catalogue() -> dict[str, Path]:
+    """Built-in ``kind = "cornering"`` files (the motorcycles), name -> file."""
+    return {name: path for name, (kind, path) in _catalogue().items() if kind == "cornering"}
 
 
 def is_builtin(name: str) -> bool:

@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from singletrack.steady.trim import COMPONENTS, trim
-from singletrack.steady.trim_commands import resolve_vehicle
+from singletrack.vehicles import load_cornering_vehicle
 
 #: name -> (vehicle, tyre, trim keyword arguments); grids are small except the benchmark map's
 CASES = {
@@ -33,10 +33,10 @@ CASES = {
 
 def compute(name: str) -> dict[str, np.ndarray]:
     vehicle, tyre, kwargs = CASES[name]
-    r = trim(resolve_vehicle(vehicle, tyre), **kwargs)
+    r = trim(load_cornering_vehicle(vehicle, tyre), **kwargs)
     out = {"steer_torque": r.steer_torque, "roll": r.roll, "steer": r.steer, "pitch": r.pitch,
            "sideslip": r.sideslip, "yaw_rate": r.yaw_rate,
-           "status": (r.status == "converged").astype(np.int8)}
+           "status": (r.status == "ok").astype(np.int8)}
     out.update({f"component_{k}": np.broadcast_to(r.components[k], r.status.shape) for k in COMPONENTS})
     for wheel in ("rear", "front"):
         for k in ("N", "Fx", "Fy", "kappa"):
