@@ -53,7 +53,7 @@ def test_csv_round_trip(tmp_path):
     path = write_ratios_csv(ds, tmp_path / "r.csv")
     back = pd.read_csv(path)
     assert len(back) == 2 * 1 * 3 * 7
-    row = back[(back.tyre == "sharp") & np.isclose(back.rider_lean_deg, -3) & (back.speed_m_s == 5)]
+    row = back[(back.tyre == "sharp") & np.isclose(back.rider_lean_deg, -3) & (back.speed_mps == 5)]
     sel = ds.sel(tyre="sharp", speed=5.0).isel(radius=0, rider_lean=0)
     assert float(row.torque_per_lateral_acceleration_Nm_s2_per_m.iloc[0]) == pytest.approx(
         float(sel.torque_per_lateral_acceleration), rel=1e-15

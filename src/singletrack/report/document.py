@@ -10,7 +10,6 @@ import dataclasses
 import datetime as _dt
 import io
 import os
-import tempfile
 from collections.abc import Sequence
 from importlib import resources
 from pathlib import Path
@@ -99,13 +98,7 @@ def write_report(
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     html = render_html(sections, title, meta)
-    fd, tmp = tempfile.mkstemp(dir=out, prefix=".index.", suffix=".html")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(html)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, out / "index.html")
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    from singletrack.files import atomic_write_text
+
+    atomic_write_text(out / "index.html", html)
     return out / "index.html"

@@ -9,13 +9,13 @@ silent NaN. :func:`acceleration_index_curves` gives T / a_y against speed on fix
 from __future__ import annotations
 
 import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import xarray as xr
 
+from singletrack import files
 from singletrack.errors import ParameterError
 from singletrack.steady.trim import COMPONENTS, TrimResult, trim
 from singletrack.vehicles.cornering import CorneringVehicle
@@ -111,10 +111,11 @@ def acceleration_index_curves(vehicle: CorneringVehicle, radii: Any, speeds: Any
 
 
 def write_map(ds: xr.Dataset, path: str | os.PathLike[str]) -> Path:
-    """Write a map as NetCDF (``.nc``) or CSV (``.csv``, one row per point, a column per
-    component), atomically."""
+    """Write a map as NetCDF (``.nc``, units in attrs) or CSV (``.csv``, one row per point, a
+    column per component, each dimensional column naming its unit, angles in degrees),
+    atomically."""
 
-    def csv(tmp: str) -> None:
+    def csv(tmp: Path) -> None:
         flat = ds.drop_vars(["components", "component"])
         frame = flat.to_dataframe().reset_index()
         keys = [d for d in ds["components"].dims if d != "component"]
@@ -124,44 +125,41 @@ def write_map(ds: xr.Dataset, path: str | os.PathLike[str]) -> Path:
         wide.columns = [c if c in ds.dims else f"component_{c}" for c in wide.columns]
         frame = frame.drop(columns=[c for c in frame.columns
                                     if c.startswith("component_")], errors="ignore")  # fmt: skip
-        frame.merge(wide, on=keys, how="left", validate="one_to_one").to_csv(tmp, index=False)
+        frame = frame.merge(wide, on=keys, how="left", validate="one_to_one")
+        units = files.dataset_units(ds)
+        frame = files.frame_with_units(
+            frame, lambda c: "N m" if c.startswith("component_") else units.get(c, ""))
+        frame.to_csv(tmp, index=False)
 
     return _write_atomically(ds, path, csv)
 
 
 def write_dataset(ds: xr.Dataset, path: str | os.PathLike[str]) -> Path:
     """Any dataset as NetCDF (``.nc``) or CSV (``.csv``, one row per grid point, variables of
-    fewer dimensions repeated), atomically: a failed write leaves nothing behind."""
-    return _write_atomically(ds, path,
-                             lambda tmp: ds.to_dataframe().reset_index().to_csv(tmp, index=False))
+    fewer dimensions repeated, each dimensional column naming its unit, angles in degrees),
+    atomically: a failed write leaves nothing behind."""
+    units = files.dataset_units(ds)
+    return _write_atomically(ds, path, lambda tmp: files.frame_with_units(
+        ds.to_dataframe().reset_index(), units).to_csv(tmp, index=False))  # fmt: skip
 
 
 def _write_atomically(ds: xr.Dataset, path: str | os.PathLike[str], csv: Any) -> Path:
-    """``.nc`` through xarray, ``.csv`` through ``csv(tmp_path)``."""
+    """``.nc`` through xarray (every variable and coordinate with its units in attrs), ``.csv``
+    through ``csv(tmp_path)``."""
     path = Path(path)
     suffix = path.suffix.lower()
     if suffix not in (".nc", ".csv"):
         raise ParameterError(f"--out {path}: expected a .nc or .csv file name")
-    return _atomic(path, (lambda tmp: ds.to_netcdf(tmp, engine="scipy")) if suffix == ".nc"
-                   else csv)  # fmt: skip
+    if suffix == ".nc":
+        units = files.dataset_units(ds)
+        out = ds.copy()
+        for name in out.variables:
+            if units.get(str(name)) and "units" not in out[name].attrs:
+                out[name].attrs["units"] = units[str(name)]
+        return files.write_with(path, lambda tmp: out.to_netcdf(tmp, engine="scipy"))
+    return files.write_with(path, csv)
 
 
 def _atomic_csv(frame: Any, path: str | os.PathLike[str]) -> Path:
     """A pandas DataFrame as CSV, atomically."""
-    return _atomic(Path(path), lambda tmp: frame.to_csv(tmp, index=False))
-
-
-def _atomic(path: Path, write: Any) -> Path:
-    """``write(tmp)`` into a temporary file in the target folder, which replaces ``path`` only
-    when complete: a failed write leaves nothing behind."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=path.suffix)
-    os.close(fd)
-    try:
-        write(tmp)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
+    return files.write_with(Path(path), lambda tmp: frame.to_csv(tmp, index=False))

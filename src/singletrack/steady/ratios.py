@@ -156,7 +156,7 @@ def handling_ratios(
 def ratios_table(ds: xr.Dataset) -> pd.DataFrame:
     """The grid as one row per point, angles in degrees at this edge (``_deg`` columns).
 
-    Columns: tyre, radius_m, rider_lean_deg, speed_m_s, lateral_acceleration_m_s2,
+    Columns: tyre, radius_m, rider_lean_deg, speed_mps, lateral_acceleration_mps2,
     roll_deg, steer_deg, ground_steer_deg, front_slip_deg, rear_slip_deg, steer_torque_Nm,
     torque_per_lateral_acceleration_Nm_s2_per_m, steer_per_lateral_acceleration_deg_s2_per_m,
     status, reason.
@@ -167,8 +167,8 @@ def ratios_table(ds: xr.Dataset) -> pd.DataFrame:
             "tyre": flat["tyre"],
             "radius_m": flat["radius"],
             "rider_lean_deg": np.degrees(flat["rider_lean"]),
-            "speed_m_s": flat["speed"],
-            "lateral_acceleration_m_s2": flat["lateral_acceleration"],
+            "speed_mps": flat["speed"],
+            "lateral_acceleration_mps2": flat["lateral_acceleration"],
             "roll_deg": np.degrees(flat["roll"]),
             "steer_deg": np.degrees(flat["steer"]),
             "ground_steer_deg": np.degrees(flat["ground_steer"]),
@@ -188,10 +188,10 @@ def ratios_table(ds: xr.Dataset) -> pd.DataFrame:
 
 def write_ratios_csv(ds: xr.Dataset, path: str | os.PathLike[str]) -> Path:
     """Write :func:`ratios_table` as CSV (full float precision), atomically; returns the path."""
-    from singletrack.vehicles.io import _atomic_write
+    from singletrack.files import atomic_write_text
 
     path = Path(path)
     if path.suffix.lower() != ".csv":
         raise ParameterError(f"--out {path}: expected a .csv file name")
-    _atomic_write(path, ratios_table(ds).to_csv(index=False))
+    atomic_write_text(path, ratios_table(ds).to_csv(index=False))
     return path

@@ -9,9 +9,8 @@ column or key, and what was expected (:class:`~singletrack.errors.DataFormatErro
 from __future__ import annotations
 
 import dataclasses
-import math
+import io
 import os
-import sys
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -19,12 +18,8 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from singletrack import files
 from singletrack.errors import DataFormatError
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
 
 __all__ = [
     "FORMAT",
@@ -94,18 +89,18 @@ class Trial:
 def _number(table: Mapping[str, Any], key: str, src: str, where: str) -> float:
     if key not in table:
         raise DataFormatError(f"{src}: missing key {where}{key}: expected a number")
-    v = table[key]
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-        raise DataFormatError(f"{src}: {where}{key} = {v!r}: expected a finite number")
-    return float(v)
+    # |x| <= 1e6 in SI: beyond any trial, and no overflow in the reduction
+    return files.check_number(table[key], f"{where}{key}", minimum=-1e6, maximum=1e6,
+                              source=src, error=DataFormatError)  # fmt: skip
 
 
 def _text(table: Mapping[str, Any], key: str, src: str, where: str) -> str:
     if key not in table:
         raise DataFormatError(f"{src}: missing key {where}{key}: expected a string")
     v = table[key]
-    if not isinstance(v, str) or not v:
-        raise DataFormatError(f"{src}: {where}{key} = {v!r}: expected a non-empty string")
+    if not isinstance(v, str) or not v or not v.isprintable() or len(v) > 200:
+        raise DataFormatError(f"{src}: {where}{key} = {v!r}: expected a non-empty string of "
+                              "printable characters (at most 200)")  # fmt: skip
     return v
 
 
@@ -122,12 +117,7 @@ def read_meta(path: str | os.PathLike[str]) -> TrialMeta:
     """Read and validate ``NAME.toml``."""
     path = Path(path)
     src = str(path)
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except OSError as exc:
-        raise DataFormatError(f"{src}: cannot read the file ({exc.strerror})") from None
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-        raise DataFormatError(f"{src}: not valid TOML: {exc}") from None
+    data = files.read_toml(path)
     if "format" not in data:
         raise DataFormatError(f"{src}: missing key format: expected format = {FORMAT!r}")
     if data["format"] != FORMAT:
@@ -191,17 +181,21 @@ def read_signals(path: str | os.PathLike[str]) -> dict[str, np.ndarray]:
     """Read and validate ``NAME.csv`` or ``NAME.parquet``: the required columns as float64."""
     path = Path(path)
     src = str(path)
+    suffix = path.suffix.lower()
+    if suffix not in (".csv", ".parquet"):
+        raise DataFormatError(f"{src}: expected a .csv or .parquet signal file")
     try:
-        if path.suffix.lower() == ".parquet":
-            frame = pd.read_parquet(path)
-        elif path.suffix.lower() == ".csv":
-            frame = pd.read_csv(path, sep=",", decimal=".")
+        if suffix == ".parquet":
+            frame = pd.read_parquet(io.BytesIO(files.read_bytes(path)))
         else:
-            raise DataFormatError(f"{src}: expected a .csv or .parquet signal file")
+            frame = pd.read_csv(io.StringIO(files.read_text(path)), sep=",", decimal=".")
     except DataFormatError:
         raise
-    except (OSError, ValueError, pd.errors.ParserError) as exc:
-        raise DataFormatError(f"{src}: cannot read the signals ({exc})") from None
+    except Exception as exc:  # pandas and pyarrow raise many kinds of error on a bad file
+        brief = " ".join(str(exc).split())[:200] or type(exc).__name__
+        raise DataFormatError(f"{src}: cannot read the signals ({brief})") from None
+    if len(frame) > 10_000_000:
+        raise DataFormatError(f"{src}: {len(frame)} rows: expected at most 10000000 samples")
     missing = [c for c in SIGNAL_COLUMNS if c not in frame.columns]
     if missing:
         raise DataFormatError(f"{src}: missing column(s) {', '.join(missing)}: expected the "
@@ -220,12 +214,13 @@ def read_signals(path: str | os.PathLike[str]) -> dict[str, np.ndarray]:
                                       "float64" + (" (or integer/boolean)" if column == "wheel_pulse"
                                                    else ""))  # fmt: skip
         values = pd.to_numeric(series, errors="coerce").to_numpy(dtype=float)
-        bad = ~np.isfinite(values)
+        # finite, and |x| <= 1e6 in the column's unit: beyond any sensor, no overflow later
+        bad = ~(np.abs(values) <= 1e6)
         if bad.any():
             row = int(np.argmax(bad))
             where = f"line {row + 2}" if not parquet else f"row {row + 1}"
             raise DataFormatError(f"{src}: column {column}, {where}: {str(series.iloc[row])!r}: "
-                                  f"expected a finite number ({unit})")  # fmt: skip
+                                  f"expected a finite number ({unit}), |x| <= 1e6")  # fmt: skip
         out[column] = values
     if len(out["time"]) < 2 or not np.all(np.diff(out["time"]) > 0):
         row = int(np.argmax(np.diff(out["time"]) <= 0)) + 2 if len(out["time"]) >= 2 else 1
@@ -302,13 +297,16 @@ def write_trial(stem: str | os.PathLike[str], meta: TrialMeta, signals: Mapping[
     import tomli_w
 
     stem = Path(stem)
-    stem.parent.mkdir(parents=True, exist_ok=True)
+    files.check_name(stem.name, "trial id")
+    if signal_format not in ("csv", "parquet"):
+        raise DataFormatError(f"signal format {signal_format!r}: expected 'csv' or 'parquet'")
     frame = pd.DataFrame({k: np.asarray(signals[k]) for k in SIGNAL_COLUMNS})
     sig = _with(stem, f".{signal_format}")
-    if signal_format == "parquet":
-        frame.to_parquet(sig, index=False)
-    else:
-        frame.to_csv(sig, index=False, float_format="%.9g")
+    with files.atomic_file(sig) as tmp:
+        if signal_format == "parquet":
+            frame.to_parquet(tmp, index=False)
+        else:
+            frame.to_csv(tmp, index=False, float_format="%.9g")
     b = meta.bicycle
     doc: dict[str, Any] = {
         "format": FORMAT,
@@ -321,5 +319,5 @@ def write_trial(stem: str | os.PathLike[str], meta: TrialMeta, signals: Mapping[
     if meta.steady_periods:
         doc["steady_period"] = [{"start": s, "end": e} for s, e in meta.steady_periods]
     toml = _with(stem, ".toml")
-    toml.write_text(tomli_w.dumps(doc), encoding="utf-8")
+    files.atomic_write_text(toml, tomli_w.dumps(doc))
     return sig, toml

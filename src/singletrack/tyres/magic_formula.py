@@ -143,7 +143,6 @@ from __future__ import annotations
 import dataclasses
 import functools
 import math
-import sys
 from collections.abc import Mapping
 from importlib import resources
 from types import MappingProxyType
@@ -160,11 +159,6 @@ from singletrack.tyres.contact import (
     LinearContact,
     contact_tyre,
 )
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover - Python 3.10
-    import tomli as tomllib
 
 __all__ = [
     "DEFAULT_ROLLING_RESISTANCE",
@@ -230,11 +224,9 @@ def _shape(b: np.ndarray, e: Any, x: np.ndarray) -> np.ndarray:
 
 
 def _read_data(filename: str) -> dict[str, Any]:
-    path = resources.files("singletrack.tyres") / "data" / filename
-    try:
-        return tomllib.loads(path.read_text(encoding="utf-8"))
-    except tomllib.TOMLDecodeError as exc:  # pragma: no cover - packaged file
-        raise DataFormatError(f"{path}: not valid TOML: {exc}") from None
+    from singletrack.files import read_toml
+
+    return read_toml(str(resources.files("singletrack.tyres") / "data" / filename))
 
 
 @functools.cache

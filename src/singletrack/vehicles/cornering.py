@@ -31,20 +31,15 @@ from __future__ import annotations
 
 import dataclasses
 import os
-import sys
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from singletrack.errors import DataFormatError, ParameterError
+from singletrack import files
+from singletrack.errors import ParameterError, SingletrackError
 from singletrack.tyres.contact import ContactTyre, NoSlipContact, contact_tyre
 from singletrack.vehicles.parameters import BenchmarkParameters
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
 
 __all__ = [
     "Aerodynamics",
@@ -177,66 +172,102 @@ class CorneringVehicle:
 
 
 def is_cornering_file(path: str | os.PathLike[str]) -> bool:
+    """True if ``path`` is a readable TOML file with ``kind = "cornering"`` (False for any file
+    that cannot be read: its own reader then says why)."""
     path = Path(path)
     if path.suffix.lower() != ".toml" or not path.exists():
         return False
     try:
-        return tomllib.loads(path.read_text(encoding="utf-8")).get("kind") == "cornering"
-    except (OSError, tomllib.TOMLDecodeError):
+        return files.read_toml(path).get("kind") == "cornering"
+    except SingletrackError:
         return False
 
 
 _TOP = {"kind", "name", "description", "source", "notes", "convention", "benchmark", "tyres",
         "upper_body", "aero"}  # fmt: skip
+_TEXT_KEYS = ("kind", "name", "description", "source", "notes", "convention")
+
+
+def _tyre_spec(spec: Any, where: str) -> Any:
+    """A tyre given in a file: a law's name or a table of numbers (and ``model``)."""
+    if isinstance(spec, str):
+        return spec
+    if not isinstance(spec, dict):
+        raise ParameterError(f"{where} = {spec!r}: expected a tyre law name or a table "
+                             '{model = "linear", c_alpha = ..., c_gamma = ...}')  # fmt: skip
+    out: dict[str, Any] = {}
+    for key, value in spec.items():
+        if key == "model":
+            if not isinstance(value, str):
+                raise ParameterError(f"{where}.model = {value!r}: expected 'linear' or 'no-slip'")
+            out[key] = value
+        else:
+            out[key] = files.check_number(value, f"{where}.{key}", minimum=-1e9, maximum=1e9)
+    return out
 
 
 def read_cornering_toml(path: str | os.PathLike[str]) -> CorneringVehicle:
     """Read a ``kind = "cornering"`` vehicle file (see the module docstring)."""
+    from singletrack.vehicles.io import benchmark_value
+
     path = Path(path)
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except OSError as exc:
-        raise DataFormatError(f"{path}: cannot read the file ({exc.strerror})") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise DataFormatError(f"{path}: not valid TOML: {exc}") from None
+    src = str(path)
+    data = files.read_toml(path)
     if data.get("kind") != "cornering":
         raise ParameterError(f"{path}: field 'kind' = {data.get('kind')!r}: expected 'cornering'")
     unknown = sorted(set(data) - _TOP)
     if unknown:
         raise ParameterError(f"{path}: unknown top-level key(s) {unknown}: expected some of "
                              f"{sorted(_TOP)}")  # fmt: skip
+    for key in _TEXT_KEYS:
+        if key in data and not isinstance(data[key], str):
+            raise ParameterError(f"{path}: field '{key}' = {data[key]!r}: expected a string")
     table = data.get("benchmark")
     if not isinstance(table, dict):
         raise ParameterError(f"{path}: missing table [benchmark] with the 25 parameters")
+    table = {k: benchmark_value(v, f"benchmark.{k}", src) for k, v in table.items()}
     bicycle = BenchmarkParameters(values=table, name=str(data.get("name", path.stem)),
                                   description=str(data.get("description", "")),
                                   source=str(path))  # fmt: skip
-    tyres = dict(data.get("tyres", {}))
+    tyres = data.get("tyres", {})
+    if not isinstance(tyres, dict):
+        raise ParameterError(f"{path}: field 'tyres' = {tyres!r}: expected a table [tyres] "
+                             "(rear_crown_radius, front_crown_radius, rear, front)")  # fmt: skip
     known_tyre = {"rear_crown_radius", "front_crown_radius", "rear", "front"}
     bad = sorted(set(tyres) - known_tyre)
     if bad:
         raise ParameterError(f"{path}: unknown [tyres] field(s) {bad}: expected some of "
                              f"{sorted(known_tyre)}")  # fmt: skip
+    crowns = {k: files.check_number(tyres.get(k, 0.0), f"field 'tyres.{k}'", minimum=0,
+                                    maximum=10.0, unit="m", source=src)
+              for k in ("rear_crown_radius", "front_crown_radius")}  # fmt: skip
 
     def section(name: str, cls: type) -> Any:
         if name not in data:
             return None
+        if not isinstance(data[name], dict):
+            raise ParameterError(f"{path}: field '{name}' = {data[name]!r}: expected a table "
+                                 f"[{name}]")  # fmt: skip
         fields = {f.name for f in dataclasses.fields(cls)}
         extra = sorted(set(data[name]) - fields)
         if extra:
             raise ParameterError(f"{path}: unknown [{name}] field(s) {extra}: expected some of "
                                  f"{sorted(fields)}")  # fmt: skip
+        values = {k: files.check_number(v, f"field '{name}.{k}'", minimum=-1e6, maximum=1e6,
+                                        source=src) for k, v in data[name].items()}  # fmt: skip
         try:
-            return cls(**{k: float(v) for k, v in data[name].items()})
+            return cls(**values)
         except (TypeError, ValueError) as exc:
             raise ParameterError(f"{path}: [{name}]: {exc}") from None
 
+    rear_spec = _tyre_spec(tyres.get("rear", "no-slip"), f"{path}: tyres.rear")
+    front_spec = _tyre_spec(tyres.get("front", "no-slip"), f"{path}: tyres.front")
     return CorneringVehicle(
         bicycle=bicycle,
-        rear_crown_radius=float(tyres.get("rear_crown_radius", 0.0)),
-        front_crown_radius=float(tyres.get("front_crown_radius", 0.0)),
-        rear_tyre=contact_tyre(tyres.get("rear", "no-slip"), "rear", f"{path}: tyres.rear"),
-        front_tyre=contact_tyre(tyres.get("front", "no-slip"), "front", f"{path}: tyres.front"),
+        rear_crown_radius=crowns["rear_crown_radius"],
+        front_crown_radius=crowns["front_crown_radius"],
+        rear_tyre=contact_tyre(rear_spec, "rear", f"{path}: tyres.rear"),
+        front_tyre=contact_tyre(front_spec, "front", f"{path}: tyres.front"),
         upper_body=section("upper_body", UpperBody),
         aero=section("aero", Aerodynamics),
         name=str(data.get("name", path.stem)),

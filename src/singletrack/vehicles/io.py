@@ -12,23 +12,16 @@ Every error names the file, and the line or field, and what was expected.
 
 from __future__ import annotations
 
-import math
 import os
 import re
-import sys
-import tempfile
 from pathlib import Path
 from typing import Any
 
 import tomli_w
 
+from singletrack import files
 from singletrack.errors import DataFormatError, ParameterError
 from singletrack.vehicles.parameters import BENCHMARK_PARAMETER_NAMES, BenchmarkParameters
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
 
 __all__ = [
     "TXT_EXTRAS",
@@ -56,11 +49,7 @@ def read_toml(path: str | os.PathLike[str], waive: tuple[str, ...] = ()) -> Benc
     True
     """
     path = Path(path)
-    text = _read_text(path)
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise DataFormatError(f"{path}: not valid TOML: {exc}") from None
+    data = files.read_toml(path)
     unknown = sorted(set(data) - _TOP_KEYS)
     if unknown:
         raise ParameterError(
@@ -74,11 +63,8 @@ def read_toml(path: str | os.PathLike[str], waive: tuple[str, ...] = ()) -> Benc
     table = data.get("benchmark")
     if not isinstance(table, dict):
         raise ParameterError(f"{path}: missing table [benchmark] with the 25 parameters")
-    for key, value in table.items():
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise ParameterError(
-                f"{path}: field 'benchmark.{key}' = {value!r} is invalid: expected a number"
-            )
+    table = {key: benchmark_value(value, f"benchmark.{key}", str(path))
+             for key, value in table.items()}  # fmt: skip
     unc = data.get("uncertainty", {})
     if not isinstance(unc, dict):
         raise ParameterError(f"{path}: 'uncertainty' = {unc!r}: expected a table of the "
@@ -87,11 +73,8 @@ def read_toml(path: str | os.PathLike[str], waive: tuple[str, ...] = ()) -> Benc
         if key not in BENCHMARK_PARAMETER_NAMES:
             raise ParameterError(f"{path}: unknown field 'uncertainty.{key}': expected one of "
                                  f"{', '.join(BENCHMARK_PARAMETER_NAMES)}")  # fmt: skip
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not (
-            math.isfinite(value) and value >= 0
-        ):
-            raise ParameterError(f"{path}: field 'uncertainty.{key}' = {value!r} is invalid: "
-                                 "expected a finite number >= 0")  # fmt: skip
+        files.check_number(value, f"field 'uncertainty.{key}'", minimum=0,
+                           maximum=BENCHMARK_MAGNITUDE, source=str(path))
     return BenchmarkParameters(
         values=table,
         name=str(data.get("name", path.stem)),
@@ -119,27 +102,24 @@ def write_toml(vehicle: BenchmarkParameters, path: str | os.PathLike[str]) -> No
     _atomic_write(path, tomli_w.dumps(doc))
 
 
+#: Largest magnitude accepted for any benchmark parameter or uncertainty (SI): far beyond any
+#: vehicle (a motorcycle is a few hundred kg, its inertias a few hundred kg m^2), small enough
+#: that the models' products of parameters cannot overflow.
+BENCHMARK_MAGNITUDE = 1e6
+
+
+def benchmark_value(value: Any, field: str, source: str) -> float:
+    """A benchmark parameter as a float: finite, ``|value| <= BENCHMARK_MAGNITUDE``."""
+    return files.check_number(value, f"field '{field}'", minimum=-BENCHMARK_MAGNITUDE,
+                              maximum=BENCHMARK_MAGNITUDE, source=source)  # fmt: skip
+
+
 def _read_text(path: Path) -> str:
-    try:
-        return path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise DataFormatError(f"{path}: cannot read the file ({exc.strerror})") from None
-    except UnicodeDecodeError as exc:
-        raise DataFormatError(f"{path}: not a UTF-8 text file (byte {exc.start}): expected a "
-                              "text parameter file") from None  # fmt: skip
+    return files.read_text(path)
 
 
 def _atomic_write(path: Path, text: str) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    files.atomic_write_text(path, text)
 
 
 def _parse_number(text: str, path: Path, lineno: int, key: str) -> tuple[float, float]:
@@ -151,8 +131,9 @@ def _parse_number(text: str, path: Path, lineno: int, key: str) -> tuple[float, 
         raise DataFormatError(
             f"{path}:{lineno}: field '{key}' = {text!r}: expected 'value' or 'value+/-uncertainty'"
         ) from None
-    if not math.isfinite(value):
-        raise ParameterError(f"{path}:{lineno}: field '{key}' = {text!r}: expected a finite number")
+    value = benchmark_value(value, key, f"{path}:{lineno}")
+    files.check_number(uncertainty, f"field '{key}' uncertainty", minimum=0,
+                       maximum=BENCHMARK_MAGNITUDE, source=f"{path}:{lineno}")  # fmt: skip
     return value, uncertainty
 
 

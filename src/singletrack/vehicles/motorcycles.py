@@ -145,14 +145,13 @@ from __future__ import annotations
 import dataclasses
 import math
 import os
-import sys
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
 import tomli_w
 
-from singletrack.errors import DataFormatError, ParameterError
+from singletrack.errors import ParameterError
 from singletrack.tyres.contact import contact_tyre
 from singletrack.vehicles.cornering import (
     Aerodynamics,
@@ -161,11 +160,6 @@ from singletrack.vehicles.cornering import (
 )
 from singletrack.vehicles.derived import derived_quantities
 from singletrack.vehicles.parameters import BENCHMARK_PARAMETER_NAMES, BenchmarkParameters
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
 
 __all__ = [
     "BIKESIM_CLASSES",
@@ -336,13 +330,10 @@ class _Fields:
 def _read_data(path_or_dict: str | os.PathLike[str] | Mapping[str, Any]) -> tuple[dict, str]:
     if isinstance(path_or_dict, Mapping):
         return dict(path_or_dict), "<motorcycle data>"
+    from singletrack.files import read_toml
+
     path = Path(path_or_dict)
-    try:
-        return tomllib.loads(path.read_text(encoding="utf-8")), str(path)
-    except OSError as exc:
-        raise DataFormatError(f"{path}: cannot read the file ({exc.strerror})") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise DataFormatError(f"{path}: not valid TOML: {exc}") from None
+    return read_toml(path), str(path)
 
 
 def default_data_dir() -> Path:

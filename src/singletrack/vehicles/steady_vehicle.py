@@ -46,15 +46,13 @@ import dataclasses
 import functools
 import math
 import os
-import sys
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import tomli_w
 
-from singletrack.errors import DataFormatError, ParameterError, UnknownVehicleError
+from singletrack.errors import ParameterError, UnknownVehicleError
 from singletrack.vehicles.derived import derived_quantities
 from singletrack.vehicles.geometry import (
     fork_offset_from_trail,
@@ -65,11 +63,6 @@ from singletrack.vehicles.geometry import (
     trail_from_mechanical_trail,
 )
 from singletrack.vehicles.parameters import BenchmarkParameters
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
 
 __all__ = [
     "STEADY_KIND",
@@ -128,14 +121,14 @@ class LoadCase:
 
 
 def _number(value: Any, source: str, field: str, expected: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
-        raise ParameterError(
-            f"{source}: field '{field}' = {value!r} is invalid: expected {expected}"
-        )
-    x = float(value)
-    if not math.isfinite(x):
-        raise ParameterError(f"{source}: field '{field}' = {x!r} is invalid: expected {expected}")
-    return x
+    from singletrack.files import check_number
+
+    try:
+        # |x| <= 1e6 in SI: far beyond any vehicle, and no overflow in the model's products
+        return check_number(value, f"field '{field}'", minimum=-1e6, maximum=1e6, source=source)
+    except ParameterError:
+        raise ParameterError(f"{source}: field '{field}' = {value!r} is invalid: expected "
+                             f"{expected} (finite, |value| <= 1e6)") from None  # fmt: skip
 
 
 def _require(ok: bool, source: str, field: str, value: float, expected: str) -> None:
@@ -333,14 +326,9 @@ def steady_vehicle_from_benchmark(
 
 
 def _read_toml_dict(path: Path) -> dict[str, Any]:
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise DataFormatError(f"{path}: cannot read the file ({exc.strerror})") from None
-    try:
-        return tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise DataFormatError(f"{path}: not valid TOML: {exc}") from None
+    from singletrack.files import read_toml
+
+    return read_toml(path)
 
 
 def is_steady_file(path: str | os.PathLike[str]) -> bool:
@@ -474,7 +462,7 @@ def read_steady_toml(path: str | os.PathLike[str]) -> SteadyVehicle:
 
 def write_steady_toml(vehicle: SteadyVehicle, path: str | os.PathLike[str]) -> None:
     """Write ``vehicle`` as a steady-kind TOML file, atomically."""
-    from singletrack.vehicles.io import _atomic_write
+    from singletrack.files import atomic_write_text
 
     doc: dict[str, Any] = {"kind": STEADY_KIND, "name": vehicle.name}
     if vehicle.description:
@@ -499,7 +487,7 @@ def write_steady_toml(vehicle: SteadyVehicle, path: str | os.PathLike[str]) -> N
         if case.description:
             cases[key]["description"] = case.description
     doc["load_cases"] = cases
-    _atomic_write(Path(path), tomli_w.dumps(doc))
+    atomic_write_text(Path(path), tomli_w.dumps(doc))
 
 
 @functools.lru_cache(maxsize=16)
