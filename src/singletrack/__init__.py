@@ -17,35 +17,35 @@ from singletrack.errors import (
     SingletrackError,
     UnknownVehicleError,
 )
-from singletrack.linear import (
-    BenchmarkMatrices,
-    CriticalSpeeds,
-    EigenSweep,
-    ValidationModel,
-    benchmark_matrices,
-    critical_speeds,
-    eigen_sweep,
-    state_space,
-    validation_model,
-)
-from singletrack.steady import (
-    SteadyTurn,
-    steady_turn,
-    steady_turn_forward,
-    steady_turn_from_roll,
-)
-from singletrack.vehicles import (
-    BENCHMARK_PARAMETER_NAMES,
-    BenchmarkParameters,
-    SteadyVehicle,
-    builtin_vehicles,
-    derived_quantities,
-    load_steady_vehicle,
-    load_vehicle,
-    read_benchmark_txt,
-    read_toml,
-    write_toml,
-)
+# the flat API is imported on first use (PEP 562), so that ``import singletrack`` and
+# ``singletrack --help`` do not pay for scipy, python-control or xarray
+_LAZY = {
+    **dict.fromkeys(("BenchmarkMatrices", "CriticalSpeeds", "EigenSweep", "ValidationModel",
+                     "benchmark_matrices", "critical_speeds", "eigen_sweep", "state_space",
+                     "validation_model"), "singletrack.linear"),
+    **dict.fromkeys(("SteadyTurn", "steady_turn", "steady_turn_forward", "steady_turn_from_roll"),
+                    "singletrack.steady"),
+    **dict.fromkeys(("BENCHMARK_PARAMETER_NAMES", "BenchmarkParameters", "SteadyVehicle",
+                     "builtin_vehicles", "derived_quantities", "load_steady_vehicle",
+                     "load_vehicle", "read_benchmark_txt", "read_toml", "write_toml"),
+                    "singletrack.vehicles"),
+}  # fmt: skip
+
+
+def __getattr__(name: str) -> object:
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module 'singletrack' has no attribute {name!r}")
+    import importlib
+
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_LAZY))
+
 
 __version__ = "0.1.0"
 

@@ -231,9 +231,10 @@ def check_number(
     ...              exclusive_maximum=True, unit="deg")
     Traceback (most recent call last):
     ...
-    singletrack.errors.ParameterError: --roll = 95: expected a finite number in (-90, 90) deg
+    singletrack.errors.ParameterError: --roll 95: expected a finite number in (-90, 90) deg
     """
     where = f"{source}: " if source else ""
+    sep = " " if name.startswith("--") else " = "  # an option reads as "--speed 0", a field "x = 0"
     lo = "" if minimum is None else f"{minimum:g}"
     hi = "" if maximum is None else f"{maximum:g}"
     if minimum is not None and maximum is not None:
@@ -249,18 +250,18 @@ def check_number(
         type(value).__module__ == "numpy" and hasattr(value, "dtype") and value.dtype.kind in "iuf"
         and getattr(value, "ndim", 0) == 0)  # fmt: skip
     if not ok_type:
-        raise error(f"{where}{name} = {value!r}: expected {expected}")
+        raise error(f"{where}{name}{sep}{value!r}: expected {expected}")
     try:
         x = float(value)
     except OverflowError:
-        raise error(f"{where}{name} = {value!r}: expected {expected}") from None
+        raise error(f"{where}{name}{sep}{value!r}: expected {expected}") from None
     bad = not math.isfinite(x) or (nonzero and x == 0)
     if minimum is not None:
         bad |= x <= minimum if exclusive_minimum else x < minimum
     if maximum is not None:
         bad |= x >= maximum if exclusive_maximum else x > maximum
     if bad:
-        raise error(f"{where}{name} = {x:g}: expected {expected}")
+        raise error(f"{where}{name}{sep}{x:g}: expected {expected}")
     return x
 
 
@@ -498,7 +499,7 @@ UNIT_SUFFIX = {
     "rad": "deg", "deg": "deg", "m": "m", "s": "s", "N": "N", "kg": "kg", "N m": "Nm",
     "m/s": "mps", "m/s^2": "mps2", "rad/s": "rad_per_s", "1/s": "per_s", "N m^2": "Nm2",
     "N m s^2/m": "Nm_s2_per_m", "rad s^2/m": "deg_s2_per_m", "deg s^2/m": "deg_s2_per_m",
-    "N m/deg": "Nm_per_deg", "kg m^2": "kgm2",
+    "N m/deg": "Nm_per_deg", "kg m^2": "kgm2", "1/m": "per_m", "kg m": "kgm",
 }  # fmt: skip
 _RADIAN_UNITS = {"rad", "rad s^2/m"}
 

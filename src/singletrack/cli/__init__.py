@@ -1,14 +1,17 @@
 """The ``singletrack`` command line: thin; parses options, calls the library, prints or writes.
 
-One module per capability adds its verbs (``register(app)``); any
-:class:`~singletrack.errors.SingletrackError` becomes one line on stderr and exit status 2.
+One module per capability adds its verbs (``register(app)``). The exit policy (docs/cli.md):
+0 when every requested result is complete and finite; 1 when the input was valid but some point
+or trial has no result (each listed on stderr with its reason); 2 for bad input, bad arguments or
+unusable paths (one line on stderr); 70 for an unexpected error (one line naming a report file
+with the details); 130 on Ctrl-C and 143 on SIGTERM (no partial output is left behind).
 """
 
 from __future__ import annotations
 
 import sys
 
-from singletrack.cli._common import app, emit_json, parse_range, save_figure
+from singletrack.cli._common import app, emit_json, parse_range, plain, save_figure
 from singletrack.errors import SingletrackError
 
 __all__ = ["COMMAND_MODULES", "app", "emit_json", "main", "parse_range", "save_figure"]
@@ -26,6 +29,8 @@ COMMAND_MODULES: tuple[str, ...] = (
     "singletrack.cli.report",
 )
 
+EXIT_OK, EXIT_NO_RESULT, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 70
+
 
 def _register_commands() -> None:
     import importlib
@@ -37,28 +42,91 @@ def _register_commands() -> None:
 _register_commands()
 
 
-def main(argv: list[str] | None = None) -> int:
-    """Console-script entry point: one clear line and exit status 2 on any known error (bad
-    input files and values, and usage errors such as a missing option or a non-number)."""
-    from typer.exceptions import TyperException
-    from typer.main import get_command
+def _line(text: object) -> str:
+    """One printable line."""
+    return " ".join(plain(text).split())
 
+
+def _say(text: str) -> None:
     try:
-        result = get_command(app).main(args=argv, prog_name="singletrack", standalone_mode=False)
+        sys.stderr.write(text + "\n")
+        sys.stderr.flush()
+    except (OSError, ValueError):  # stderr closed: nothing more to say
+        pass
+
+
+def _one_line_warnings() -> None:
+    import warnings
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        _say(f"singletrack: warning: {_line(message)}")
+
+    warnings.showwarning = show
+
+
+def _crash_report(exc: BaseException) -> str:
+    import tempfile
+    import traceback
+
+    text = "".join(traceback.format_exception(type(exc), exc, exc.__traceback__))
+    try:
+        fd, path = tempfile.mkstemp(prefix="singletrack-crash-", suffix=".txt")
+        with open(fd, "w", encoding="utf-8") as fh:
+            fh.write(f"singletrack {' '.join(sys.argv[1:])}\n\n{text}")
+        return path
+    except OSError:
+        return "(no report: the temporary folder is not writable)"
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Console-script entry point with the exit policy of the module docstring."""
+    import click
+
+    from singletrack.files import Terminated, terminate_on_sigterm
+
+    terminate_on_sigterm()
+    _one_line_warnings()
+    try:
+        result = _run(argv)
     except SingletrackError as exc:
-        sys.stderr.write(f"singletrack: error: {exc}\n")
-        return 2
-    except TyperException as exc:  # usage errors: one line instead of typer's boxed message
-        message = exc.format_message() if hasattr(exc, "format_message") else str(exc)
-        sys.stderr.write(f"singletrack: error: {' '.join(str(message).split())} "
-                         "(see singletrack --help)\n")  # fmt: skip
-        return 2
+        _say(f"singletrack: error: {_line(exc)}")
+        return EXIT_BAD_INPUT
+    except click.exceptions.Exit as exc:
+        return int(exc.exit_code or 0)
+    except click.exceptions.Abort:
+        _say("singletrack: interrupted")
+        return 130
+    except click.ClickException as exc:  # usage errors: one line instead of a boxed message
+        _say(f"singletrack: error: {_line(exc.format_message())} (see singletrack --help)")
+        return EXIT_BAD_INPUT
+    except Terminated as exc:
+        return int(exc.code) if isinstance(exc.code, int) else 143
     except SystemExit as exc:  # a command's own exit status; return it for in-process use
         if exc.code is None or isinstance(exc.code, int):
             return exc.code or 0
-        sys.stderr.write(f"singletrack: {exc.code}\n")
-        return 1
+        _say(f"singletrack: {_line(exc.code)}")
+        return EXIT_NO_RESULT
+    except KeyboardInterrupt:
+        _say("singletrack: interrupted")
+        return 130
+    except BrokenPipeError:  # stdout closed by a pager or `head`: quietly done
+        return 0
+    except OSError as exc:  # unusable paths found only while writing (disk full, permissions)
+        where = f"{exc.filename}: " if getattr(exc, "filename", None) else ""
+        _say(f"singletrack: error: {_line(where)}{_line(exc.strerror or exc)}")
+        return EXIT_BAD_INPUT
+    except Exception as exc:  # anything else: a bug; one line and the full report in a file
+        path = _crash_report(exc)
+        _say(f"singletrack: internal error ({_line(type(exc).__name__)}: {_line(exc)[:200]}); "
+             f"details in {path}")  # fmt: skip
+        return EXIT_INTERNAL
     return result if isinstance(result, int) else 0
+
+
+def _run(argv: list[str] | None) -> object:
+    from typer.main import get_command
+
+    return get_command(app).main(args=argv, prog_name="singletrack", standalone_mode=False)
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -1,43 +1,63 @@
-"""CLI verbs of the linear Carvallo-Whipple model: ``eig``, ``critical-speeds``, ``validation``."""
+"""CLI verbs of the linear Carvallo-Whipple model (Meijaard et al. (2007)): ``eig``,
+``critical-speeds``, ``validation`` (the steer-angle-input model of Coller (2025))."""
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 from typing import Annotated
 
-import numpy as np
 import typer
-from rich.table import Table
 
 from singletrack.cli._common import (
+    FIGURE_SUFFIXES,
+    SPEED_LIMIT,
     JsonOpt,
     VehicleArg,
+    check_out,
     complex_text,
     console,
     emit_json,
     parse_range,
     save_figure,
+    steering_option,
+    with_units,
 )
 from singletrack.errors import ParameterError
 
 __all__ = ["register"]
+
+_EIG_UNITS = {"speeds": "speeds_mps", "real": "real_per_s", "imag": "imag_rad_per_s"}
+_CRITICAL_UNITS = {"weave_speeds": "weave_speeds_mps", "weave_frequencies":
+                   "weave_frequencies_rad_per_s", "capsize_speeds": "capsize_speeds_mps",
+                   "real_pair_speeds": "real_pair_speeds_mps", "stable_ranges":
+                   "stable_ranges_mps", "search_range": "search_range_mps"}  # fmt: skip
+_VALIDATION_UNITS = {"I_c1": "I_c1_kgm2", "mh": "mh_kgm", "M_delta": "M_delta_kgm2",
+                     "K_0": "K_0_kgm", "C_1": "C_1_kgm", "K_2": "K_2_kg", "speeds": "speeds_mps",
+                     "zeros_real": "zeros_real_per_s", "zeros_imag": "zeros_imag_rad_per_s",
+                     "poles": "poles_per_s"}  # fmt: skip
+
+_SpeedsOpt = Annotated[str, typer.Option(
+    "--speeds", help=f"START:STOP:N or a comma list, m/s, |v| <= {SPEED_LIMIT:g} (negative: "
+    "backwards)")]  # fmt: skip
 
 
 def register(app: typer.Typer) -> None:
     @app.command()
     def eig(
         vehicle: VehicleArg,
-        speeds: Annotated[str, typer.Option(help="START:STOP:N or a comma list, m/s")] = "0:10:101",
+        speeds: _SpeedsOpt = "0:10:101",
         as_json: JsonOpt = False,
-        plot: Annotated[Path | None, typer.Option(help="write the eigenvalue plot (SVG/PNG)")] = None,
+        plot: Annotated[Path | None, typer.Option(
+            help="write the eigenvalue plot (.svg, .png or .pdf)")] = None,
     ) -> None:
-        """Eigenvalues against speed, modes named (negative speeds run the bicycle backwards)."""
+        """Eigenvalues against speed, modes named (Meijaard et al. (2007)); negative speeds run
+        the bicycle backwards."""
         from singletrack.linear import critical_speeds, eigen_sweep
         from singletrack.vehicles import load_vehicle
 
+        v = parse_range(speeds, minimum=-SPEED_LIMIT, maximum=SPEED_LIMIT, unit="m/s")
+        check_out(plot, FIGURE_SUFFIXES, "--plot")
         bike = load_vehicle(vehicle)
-        v = parse_range(speeds)
         sweep = eigen_sweep(bike, v, vectors=False)
         if plot is not None:
             from singletrack.report.document import plt
@@ -48,8 +68,10 @@ def register(app: typer.Typer) -> None:
             save_figure(fig, plot)
             plt.close(fig)
         if as_json:
-            emit_json(sweep.to_dict())
+            emit_json(with_units(sweep.to_dict(), _EIG_UNITS))
             return
+        from rich.table import Table
+
         table = Table(
             "v (m/s)", "weave", "capsize", "caster", "stable", title=f"eigenvalues of {bike.name} (1/s)"
         )
@@ -64,57 +86,73 @@ def register(app: typer.Typer) -> None:
             )
         console.print(table)
 
-
     @app.command("critical-speeds")
     def critical_speeds_cmd(
         vehicle: VehicleArg,
-        speed_range: Annotated[str, typer.Option("--range", help="LOW:HIGH searched, m/s")] = "0:50",
+        speed_range: Annotated[str, typer.Option(
+            "--range", help=f"LOW:HIGH searched, m/s, LOW < HIGH, |v| <= {SPEED_LIMIT:g}")] = "0:50",
         as_json: JsonOpt = False,
     ) -> None:
-        """Weave, capsize and real-pair bifurcation speeds and the self-stable range(s)."""
+        """Weave, capsize and real-pair bifurcation speeds and the self-stable range(s)
+        (Meijaard et al. (2007))."""
+        from singletrack.files import check_number
         from singletrack.linear import critical_speeds
         from singletrack.vehicles import load_vehicle
 
         try:
             lo, hi = (float(x) for x in speed_range.split(":"))
-            if not (math.isfinite(lo) and math.isfinite(hi)):
-                raise ValueError
         except ValueError:
             raise ParameterError(f"--range {speed_range!r}: expected LOW:HIGH in m/s") from None
+        for x in (lo, hi):
+            check_number(x, "--range", minimum=-SPEED_LIMIT, maximum=SPEED_LIMIT, unit="m/s")
+        if not lo < hi:
+            raise ParameterError(f"--range {speed_range!r}: expected LOW < HIGH (m/s)")
         cs = critical_speeds(load_vehicle(vehicle), (lo, hi))
         if as_json:
-            emit_json(cs.to_dict())
+            emit_json(with_units(cs.to_dict(), _CRITICAL_UNITS))
             return
+        from rich.table import Table
+
         table = Table(
             "quantity", "value", title=f"critical speeds of {cs.vehicle} in [{lo:g}, {hi:g}] m/s"
         )
-        table.add_row("weave speed(s)", ", ".join(f"{x:.6f}" for x in cs.weave) or "none")
-        table.add_row("capsize speed(s)", ", ".join(f"{x:.6f}" for x in cs.capsize) or "none")
-        table.add_row("real-pair bifurcation(s)", ", ".join(f"{x:.6f}" for x in cs.real_pair) or "none")
+        table.add_row("weave speed(s) (m/s)", ", ".join(f"{x:.6f}" for x in cs.weave) or "none")
+        table.add_row("capsize speed(s) (m/s)", ", ".join(f"{x:.6f}" for x in cs.capsize) or "none")
+        table.add_row("real-pair bifurcation(s) (m/s)",
+                      ", ".join(f"{x:.6f}" for x in cs.real_pair) or "none")  # fmt: skip
         table.add_row(
-            "self-stable range(s)",
+            "self-stable range(s) (m/s)",
             ", ".join(f"{a:.6f} - {b:.6f}" for a, b in cs.stable_ranges) or "none",
         )
         console.print(table)
 
-
     @app.command()
     def validation(
         vehicle: VehicleArg,
-        speeds: Annotated[str, typer.Option(help="START:STOP:N or a comma list, m/s")] = "1",
-        steering: Annotated[str, typer.Option(help="front or rear (run backwards)")] = "front",
+        speeds: _SpeedsOpt = "1",
+        steering: Annotated[str, typer.Option(
+            help="front, or rear (the bicycle run backwards)")] = "front",
         as_json: JsonOpt = False,
     ) -> None:
-        """Seed 001's steer-angle-input validation model: coefficients, zeros and poles."""
+        """Coller (2025)'s steer-angle-input validation model (S7 appendix, Eq. 4):
+        coefficients, zeros and poles."""
+        import numpy as np
+
         from singletrack.linear import validation_model
         from singletrack.vehicles import load_vehicle
 
-        model = validation_model(load_vehicle(vehicle), parse_range(speeds), steering)  # type: ignore[arg-type]
+        steer = steering_option(steering)
+        v = parse_range(speeds, minimum=-SPEED_LIMIT, maximum=SPEED_LIMIT, unit="m/s")
+        model = validation_model(load_vehicle(vehicle), v, steer)  # type: ignore[arg-type]
         out = model.to_dict()
         if as_json:
-            emit_json(out)
+            emit_json(with_units(out, _VALIDATION_UNITS))
             return
-        table = Table("coefficient", "value", title=f"validation model (S7 Eq. 4), {steering} steering")
+        from rich.table import Table
+
+        table = Table("coefficient", "value",
+                      title=f"validation model (Coller (2025) S7 appendix Eq. 4), {steer} "
+                      "steering")  # fmt: skip
         for k in ("I_c1", "mh", "M_delta", "K_0", "C_1", "K_2"):
             table.add_row(k, f"{out[k]:.6g}")
         console.print(table)
@@ -127,5 +165,3 @@ def register(app: typer.Typer) -> None:
                 f"{np.atleast_1d(model.poles()[..., 0].real)[k]:.4f}",
             )
         console.print(table)
-
-

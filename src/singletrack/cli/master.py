@@ -1,80 +1,119 @@
-"""CLI verb of seed 004: ``singletrack master``."""
+"""CLI verb of Karanam & Chatterjee (2011)'s master steering curves: ``singletrack master``."""
 
 from __future__ import annotations
 
 from pathlib import Path
 from typing import Annotated
 
-import numpy as np
 import typer
-from rich.console import Console
-from rich.table import Table
+
+from singletrack.cli._common import (
+    FIGURE_SUFFIXES,
+    JsonOpt,
+    check,
+    check_out,
+    console,
+    emit_json,
+    failures,
+    parse_range,
+    save_figure,
+    settings,
+)
 
 __all__ = ["register"]
 
 
 def register(app: typer.Typer) -> None:
-    from singletrack.cli import emit_json, parse_range, save_figure
-
     @app.command()
     def master(
-        vehicle: Annotated[str, typer.Argument(help="cornering built-in, file, or any bicycle")],
-        radii: Annotated[str, typer.Option(help="comma list or START:STOP:N, m")] = "30,40,50,75,100",
-        lateral_accelerations: Annotated[
-            str, typer.Option(help="V^2/R, START:STOP:N or list, m/s^2")
-        ] = "0.5:8:16",
-        tyre: Annotated[str | None, typer.Option(help="tyre law name for both wheels")] = None,
-        f1: Annotated[float | None, typer.Option(help="f1(0), N m^2 (default: from the trim)")] = None,
-        reference: Annotated[str, typer.Option(help="mass-centre or rear-contact")] = "mass-centre",
-        out: Annotated[Path | None, typer.Option(help="write .nc or .csv")] = None,
-        plot: Annotated[Path | None, typer.Option(help="seed 004 Figs 7-8 (SVG/PNG/PDF)")] = None,
-        as_json: Annotated[bool, typer.Option("--json")] = False,
+        vehicle: Annotated[str, typer.Argument(
+            help="cornering built-in, file, or any bicycle (see `vehicles`)")],
+        radii: Annotated[str, typer.Option(
+            help="comma list or START:STOP:N, m, 0 < R <= 1e5")] = "30,40,50,75,100",
+        lateral_accelerations: Annotated[str, typer.Option(
+            help="V^2/R, START:STOP:N or a comma list, m/s^2, 0 < a <= 50")] = "0.5:8:16",
+        tyre: Annotated[str | None, typer.Option(
+            help="tyre law for both wheels (default: the vehicle's)")] = None,
+        f1: Annotated[float | None, typer.Option(
+            help="f1(0), N m^2, |f1| <= 1e6 (default: from the trim)")] = None,
+        reference: Annotated[str, typer.Option(
+            help="the point whose speed and radius are given: mass-centre or rear-contact")
+        ] = "mass-centre",
+        out: Annotated[Path | None, typer.Option(
+            help="write the curves: .nc (units in attrs) or .csv (units in the column names, "
+            "angles in deg)")] = None,
+        plot: Annotated[Path | None, typer.Option(
+            help="Karanam & Chatterjee (2011) Figs 7-8 (.svg, .png or .pdf)")] = None,
+        as_json: JsonOpt = False,
     ) -> None:
-        """Seed 004 master curves: T - f1(0)/R and the steer less its kinematic part against
-        V^2/R on several radii, with f1(0) and how well the curves collapse."""
-        from singletrack.report.figures.master import master_figure
+        """Karanam & Chatterjee (2011) master curves: T - f1(0)/R and the steer less its
+        kinematic part against V^2/R on several radii, with f1(0) and how well the curves
+        collapse. Exit 1 when some points do not converge (listed on stderr)."""
+        import numpy as np
+        from rich.table import Table
+
+        from singletrack.errors import ParameterError
+        from singletrack.steady.maps import write_dataset
         from singletrack.steady.master import master_curves
         from singletrack.vehicles.cornering import load_cornering_vehicle
 
+        R = parse_range(radii, "--radii", minimum=0.0, maximum=1e5, exclusive_minimum=True,
+                        unit="m")  # fmt: skip
+        A = parse_range(lateral_accelerations, "--lateral-accelerations", minimum=0.0,
+                        maximum=50.0, exclusive_minimum=True, unit="m/s^2")  # fmt: skip
+        if R.size * A.size > settings.max_points:
+            raise ParameterError(f"--radii x --lateral-accelerations: {R.size * A.size} points: "
+                                 f"expected at most {settings.max_points} (singletrack "
+                                 "--max-points N raises the cap)")  # fmt: skip
+        if f1 is not None:
+            check(f1, "--f1", minimum=-1e6, maximum=1e6, unit="N m^2")
+        if reference not in ("mass-centre", "rear-contact"):
+            raise ParameterError(f"--reference {reference!r}: expected mass-centre or rear-contact")
+        check_out(out, (".nc", ".csv"))
+        check_out(plot, FIGURE_SUFFIXES, "--plot")
         v = load_cornering_vehicle(vehicle, tyre)
-        R = parse_range(radii, "--radii")
-        A = parse_range(lateral_accelerations, "--lateral-accelerations")
         ds = master_curves(v, R, A, f1=f1, reference=reference)
         if out is not None:
-            _write(ds, out)
+            write_dataset(ds, out)
         if plot is not None:
+            from singletrack.report.figures.master import master_figure
+
             save_figure(master_figure(ds, f"{v.name}: master curves"), plot)
-        failed = int((ds.status != "converged").sum())
+        failed_mask = ds.status.values != "converged"
+        failed = int(failed_mask.sum())
         if as_json:
-            def clean(x: np.ndarray) -> list:
-                return np.where(np.isfinite(x), x, None).tolist()
+            def deg(name: str) -> list:
+                return np.degrees(ds[name].values).tolist()
 
-            emit_json({"vehicle": v.name, "f1_zero": ds.attrs["f1_zero"], "radii": R.tolist(),
-                       "lateral_accelerations": A.tolist(),
-                       **{k: clean(ds[k].values) for k in
-                          ("speed", "steer_torque", "torque_shifted", "steer", "steer_shifted",
-                           "torque_spread", "torque_shifted_spread", "steer_spread",
-                           "steer_shifted_spread")},
-                       "status": ds.status.values.tolist(), "failed_points": failed})  # fmt: skip
-            return
-        console = Console()
-        table = Table("V^2/R (m/s^2)", "T spread (N m)", "shifted", "steer spread (deg)",
-                      "shifted", title=f"{v.name}: f1(0) = {ds.attrs['f1_zero']:.4f} N m^2, "
-                      f"spread over R = {', '.join(f'{r:g}' for r in R)} m")  # fmt: skip
-        for k, a in enumerate(A):
-            table.add_row(f"{a:g}", f"{ds.torque_spread.values[k]:.4g}",
-                          f"{ds.torque_shifted_spread.values[k]:.4g}",
-                          f"{np.degrees(ds.steer_spread.values[k]):.4g}",
-                          f"{np.degrees(ds.steer_shifted_spread.values[k]):.4g}")  # fmt: skip
-        console.print(table)
+            emit_json({"vehicle": v.name, "f1_zero_Nm2": ds.attrs["f1_zero"], "radii_m": R.tolist(),
+                       "lateral_accelerations_mps2": A.tolist(),
+                       "speed_mps": ds["speed"].values.tolist(),
+                       "steer_torque_Nm": ds["steer_torque"].values.tolist(),
+                       "torque_shifted_Nm": ds["torque_shifted"].values.tolist(),
+                       "steer_deg": deg("steer"), "steer_shifted_deg": deg("steer_shifted"),
+                       "torque_spread_Nm": ds["torque_spread"].values.tolist(),
+                       "torque_shifted_spread_Nm": ds["torque_shifted_spread"].values.tolist(),
+                       "steer_spread_deg": deg("steer_spread"),
+                       "steer_shifted_spread_deg": deg("steer_shifted_spread"),
+                       "status": ds.status.values.tolist(), "failed_points": failed,
+                       "out": None if out is None else str(out)})  # fmt: skip
+        else:
+            table = Table("V^2/R (m/s^2)", "T spread (N m)", "shifted (N m)",
+                          "steer spread (deg)", "shifted (deg)",
+                          title=f"{v.name}: f1(0) = {ds.attrs['f1_zero']:.4f} N m^2, spread over "
+                          f"R = {', '.join(f'{r:g}' for r in R)} m")  # fmt: skip
+            for k, a in enumerate(A):
+                table.add_row(f"{a:g}", f"{ds.torque_spread.values[k]:.4g}",
+                              f"{ds.torque_shifted_spread.values[k]:.4g}",
+                              f"{np.degrees(ds.steer_spread.values[k]):.4g}",
+                              f"{np.degrees(ds.steer_shifted_spread.values[k]):.4g}")  # fmt: skip
+            console.print(table)
         if failed:
-            console.print(f"{failed} points did not converge (see the status in --out/--json)")
-
-
-def _write(ds, path: Path) -> None:
-    from singletrack.errors import ParameterError
-    from singletrack.steady.maps import write_dataset
-
-    if path.suffix.lower() not in (".nc", ".csv"):
-        raise ParameterError(f"--out {path}: expected a .nc or .csv file name")
-    write_dataset(ds, path)
+            dims = ds.status.dims
+            idx = np.argwhere(failed_mask)
+            items = [(", ".join(f"{d} = {ds[d].values[i]:g}" for d, i in zip(dims, ij, strict=True)),
+                      f"{ds.status.values[tuple(ij)]}: {ds.reason.values[tuple(ij)]}")
+                     for ij in idx[:20]]  # fmt: skip
+            if len(idx) > 20:
+                items.append((f"{len(idx) - 20} more points", "see the status in --out/--json"))
+            raise typer.Exit(failures(items))

@@ -6,7 +6,8 @@ from pathlib import Path
 from typing import Annotated
 
 import typer
-from rich.console import Console
+
+from singletrack.cli._common import check_out, err_console
 
 __all__ = ["register"]
 
@@ -14,14 +15,17 @@ __all__ = ["register"]
 def register(app: typer.Typer) -> None:
     @app.command()
     def report(
-        out: Annotated[Path, typer.Option(help="output directory for index.html")] = Path("report"),
+        out: Annotated[Path, typer.Option(
+            help="output folder for index.html (made if missing; index.html is replaced "
+            "whole)")] = Path("report"),
     ) -> None:
         """Write the HTML report (every section, figures embedded) to OUT/index.html."""
         from rich.progress import Progress
 
         from singletrack.report.build import SECTION_BUILDERS, build_report
 
-        with Progress(console=Console(stderr=True)) as bar:
+        check_out(out, (), "--out", folder=True)
+        with Progress(console=err_console, transient=True) as bar:
             task = bar.add_task("report", total=len(SECTION_BUILDERS))
             started: list[str] = []
 
@@ -33,6 +37,4 @@ def register(app: typer.Typer) -> None:
 
             path = build_report(out, progress)
             bar.advance(task)
-        Console(stderr=True).print(f"wrote {path}")
-
-
+        err_console.print(f"wrote {path}")

@@ -1,4 +1,5 @@
-"""CLI verbs of seed 003: ``trim`` (one operating point) and ``map`` (a grid)."""
+"""CLI verbs of the steady-cornering trim with the steering-torque decomposition of Cossalter
+et al. (2010): ``trim`` (one operating point) and ``map`` (a grid)."""
 
 from __future__ import annotations
 
@@ -6,47 +7,120 @@ import math
 from pathlib import Path
 from typing import Annotated
 
-import numpy as np
 import typer
-from rich.console import Console
-from rich.table import Table
+
+from singletrack.cli._common import (
+    JsonOpt,
+    check,
+    check_out,
+    console,
+    emit_json,
+    err_console,
+    failures,
+    parse_range,
+    save_figure,
+    settings,
+)
+from singletrack.errors import ParameterError
 
 __all__ = ["register"]
 
+SPEED_MAX = 100.0  # m/s
+RADIUS_MAX = 1e5  # m
+ACCELERATION_MAX = 50.0  # m/s^2, about 5 g
+_ANGLE = {"minimum": -90.0, "maximum": 90.0, "exclusive_minimum": True, "exclusive_maximum": True,
+          "unit": "deg"}  # fmt: skip
+
+#: The trim's scalars at the CLI edge: (name in JSON, unit, conversion from SI).
+_TRIM_UNITS = {"roll": "rad", "steer": "rad", "pitch": "rad", "sideslip": "rad",
+               "yaw_rate": "rad/s", "lateral_acceleration": "m/s^2", "radius_rear_contact": "m",
+               "radius_mass_centre": "m", "speed_rear_contact": "m/s",
+               "speed_mass_centre": "m/s", "normal_trail": "m", "steer_torque": "N m",
+               "front_alpha": "rad", "rear_alpha": "rad", "front_N": "N", "rear_N": "N",
+               "rider_lean": "rad", "acceleration_index": "N m s^2/m", "ground_steer": "rad",
+               "drag": "N", "speed": "m/s", "radius": "m",
+               "longitudinal_acceleration": "m/s^2", "rider_offset": "m"}  # fmt: skip
+_VehicleArg = Annotated[str, typer.Argument(
+    help="cornering built-in, file, or any bicycle (see `vehicles`)")]
+_TyreOpt = Annotated[str | None, typer.Option(
+    help="tyre law for both wheels: no-slip, linear names, mf-mc, sharp-limebeer (default: the "
+    "vehicle's)")]
+_ReferenceOpt = Annotated[str, typer.Option(
+    help="the point whose speed and radius are given: rear-contact or mass-centre")]
+
+
+def _reference(value: str) -> str:
+    if value not in ("rear-contact", "mass-centre"):
+        raise ParameterError(f"--reference {value!r}: expected rear-contact or mass-centre")
+    return value
+
+
+def _with_units(values: dict[str, float]) -> dict[str, float]:
+    from singletrack.files import unit_name
+
+    out = {}
+    for key, value in values.items():
+        unit = _TRIM_UNITS.get(key, "N m" if key.startswith("component_") else "")
+        out[unit_name(key, unit)] = math.degrees(value) if unit == "rad" else value
+    return out
+
 
 def register(app: typer.Typer) -> None:
-    from singletrack.cli import emit_json, parse_range, save_figure
-    from singletrack.vehicles.cornering import load_cornering_vehicle
-
-    console = Console()
-
     @app.command("trim")
     def trim_cmd(
-        vehicle: Annotated[str, typer.Argument(help="cornering built-in, file, or any bicycle")],
-        speed: Annotated[float, typer.Option(help="speed V of the reference point, m/s")],
-        radius: Annotated[float | None, typer.Option(help="path radius R, m (+ left)")] = None,
-        lateral_acceleration: Annotated[float | None, typer.Option(help="a_y, m/s^2")] = None,
-        roll: Annotated[float | None, typer.Option(help="roll, deg (ISO: - leans left)")] = None,
-        longitudinal_acceleration: Annotated[float, typer.Option(help="a_x, m/s^2")] = 0.0,
-        rider_lean: Annotated[float, typer.Option(help="upper-body lean, deg (ISO)")] = 0.0,
-        rider_offset: Annotated[
-            float | None,
-            typer.Option(help="instead of --rider-lean: upper-body sideways offset, m (+ left)"),
+        vehicle: _VehicleArg,
+        speed: Annotated[float, typer.Option(
+            help="speed V of the reference point, m/s, 0 < V <= 100")],
+        radius: Annotated[float | None, typer.Option(
+            help="path radius R, m, 0 < |R| <= 1e5 (+ left)")] = None,
+        lateral_acceleration: Annotated[float | None, typer.Option(
+            help="lateral acceleration a_y, m/s^2, |a_y| <= 50 (+ left)")] = None,
+        roll: Annotated[float | None, typer.Option(
+            help="roll, deg, |roll| < 90 (ISO: - leans left)")] = None,
+        longitudinal_acceleration: Annotated[float, typer.Option(
+            help="longitudinal acceleration a_x, m/s^2, |a_x| <= 50")] = 0.0,
+        rider_lean: Annotated[float | None, typer.Option(
+            help="upper-body lean, deg, |lean| < 90 (ISO; default 0)")] = None,
+        rider_offset: Annotated[float | None, typer.Option(
+            help="instead of --rider-lean: upper-body sideways offset, m, |offset| <= 2 (+ left)"),
         ] = None,
-        tyre: Annotated[
-            str | None,
-            typer.Option(
-                help="no-slip, linear names, mf-mc, sharp-limebeer (default: the vehicle's)"
-            ),
-        ] = None,
-        reference: Annotated[
-            str, typer.Option(help="rear-contact or mass-centre")
-        ] = "rear-contact",
-        as_json: Annotated[bool, typer.Option("--json")] = False,
+        tyre: _TyreOpt = None,
+        reference: _ReferenceOpt = "rear-contact",
+        as_json: JsonOpt = False,
     ) -> None:
-        """Steady-cornering trim at one point, with the steering-torque decomposition."""
-        from singletrack.steady.trim import COMPONENTS, trim
+        """Steady-cornering trim at one point, with the steering-torque decomposition of
+        Cossalter et al. (2010). Give exactly one of --radius, --lateral-acceleration, --roll.
+        Exit 1 when there is no equilibrium (the reason on stderr)."""
+        import numpy as np
 
+        from singletrack.steady.trim import COMPONENTS, trim
+        from singletrack.vehicles.cornering import load_cornering_vehicle
+
+        check(speed, "--speed", minimum=0.0, maximum=SPEED_MAX, exclusive_minimum=True,
+              unit="m/s")  # fmt: skip
+        given = [n for n, x in (("--radius", radius), ("--lateral-acceleration",
+                 lateral_acceleration), ("--roll", roll)) if x is not None]  # fmt: skip
+        if len(given) != 1:
+            raise ParameterError(f"{', '.join(given) or 'none of them'}: expected exactly one of "
+                                 "--radius, --lateral-acceleration, --roll")  # fmt: skip
+        if radius is not None:
+            check(radius, "--radius", minimum=-RADIUS_MAX, maximum=RADIUS_MAX, nonzero=True,
+                  unit="m")  # fmt: skip
+        if lateral_acceleration is not None:
+            check(lateral_acceleration, "--lateral-acceleration", minimum=-ACCELERATION_MAX,
+                  maximum=ACCELERATION_MAX, unit="m/s^2")  # fmt: skip
+        if roll is not None:
+            check(roll, "--roll", **_ANGLE)
+        check(longitudinal_acceleration, "--longitudinal-acceleration",
+              minimum=-ACCELERATION_MAX, maximum=ACCELERATION_MAX, unit="m/s^2")  # fmt: skip
+        if rider_lean is not None and rider_offset is not None:
+            raise ParameterError("--rider-lean and --rider-offset: expected one of them (the "
+                                 "upper body leans or moves sideways), not both")  # fmt: skip
+        if rider_lean is not None:
+            check(rider_lean, "--rider-lean", **_ANGLE)
+        if rider_offset is not None:
+            check(rider_offset, "--rider-offset", minimum=-2.0, maximum=2.0, unit="m")
+        _reference(reference)
         v = load_cornering_vehicle(vehicle, tyre)
         result = trim(
             v,
@@ -55,68 +129,89 @@ def register(app: typer.Typer) -> None:
             lateral_acceleration=lateral_acceleration,
             roll=None if roll is None else math.radians(roll),
             longitudinal_acceleration=longitudinal_acceleration,
-            rider_lean=math.radians(rider_lean),
+            rider_lean=math.radians(rider_lean or 0.0),
             rider_offset=rider_offset,
             reference=reference,
         )  # type: ignore[arg-type]
         values = {k: float(np.asarray(x)) for k, x in result.scalars().items()}
-        payload = {"vehicle": v.name, "status": str(result.status), "reason": str(result.reason),
-                   "reference": reference, **values,
-                   "components": {k: values[f"component_{k}"] for k in COMPONENTS}}  # fmt: skip
-        # no equilibrium: reported, then exit 1 (beyond friction keeps its numbers: exit 0)
-        failed = str(result.status) == "no equilibrium"
+        status = str(result.status)
+        # no equilibrium: reported on stderr, exit 1 (beyond friction keeps its numbers: exit 0)
+        failed = status == "no equilibrium"
         if as_json:
+            payload = {"vehicle": v.name, "status": status, "reason": str(result.reason),
+                       "reference": reference, **_with_units(values),
+                       "components_Nm": {k: values[f"component_{k}"] for k in COMPONENTS}}  # fmt: skip
             emit_json(payload)
-            if failed:
-                raise typer.Exit(1)
-            return
-        if str(result.status) != "converged":
-            console.print(f"[bold red]{result.status}[/bold red]: {result.reason}")
-        table = Table("quantity", "value", title=f"trim of {v.name} ({result.status})")
-        for key, unit, f in (("roll", "deg", math.degrees), ("steer", "deg", math.degrees),
-                             ("pitch", "deg", math.degrees), ("sideslip", "deg", math.degrees),
-                             ("yaw_rate", "rad/s", float), ("lateral_acceleration", "m/s^2", float),
-                             ("radius_rear_contact", "m", float), ("radius_mass_centre", "m", float),
-                             ("speed_rear_contact", "m/s", float), ("speed_mass_centre", "m/s", float),
-                             ("normal_trail", "m", float), ("steer_torque", "N m", float),
-                             ("front_alpha", "deg", math.degrees), ("rear_alpha", "deg", math.degrees),
-                             ("front_N", "N", float), ("rear_N", "N", float)):  # fmt: skip
-            table.add_row(f"{key} ({unit})", f"{f(values[key]):.6g}")
-        console.print(table)
-        table = Table("component", "moment about steer axis (N m)",
-                      title="decomposition (positive steers left); rider torque = -sum")  # fmt: skip
-        for k in COMPONENTS:
-            table.add_row(k, f"{values['component_' + k]:+.4f}")
-        console.print(table)
+        elif not failed:
+            from rich.table import Table
+
+            if status != "converged":
+                err_console.print(f"singletrack: warning: {status}: {result.reason}")
+            table = Table("quantity", "value", title=f"trim of {v.name} ({status})")
+            for key, unit, f in (("roll", "deg", math.degrees), ("steer", "deg", math.degrees),
+                                 ("pitch", "deg", math.degrees), ("sideslip", "deg", math.degrees),
+                                 ("yaw_rate", "rad/s", float), ("lateral_acceleration", "m/s^2", float),
+                                 ("radius_rear_contact", "m", float), ("radius_mass_centre", "m", float),
+                                 ("speed_rear_contact", "m/s", float), ("speed_mass_centre", "m/s", float),
+                                 ("normal_trail", "m", float), ("steer_torque", "N m", float),
+                                 ("front_alpha", "deg", math.degrees), ("rear_alpha", "deg", math.degrees),
+                                 ("front_N", "N", float), ("rear_N", "N", float)):  # fmt: skip
+                table.add_row(f"{key} ({unit})", f"{f(values[key]):.6g}")
+            console.print(table)
+            table = Table("component", "moment about steer axis (N m)",
+                          title="decomposition (positive steers left); rider torque = -sum")  # fmt: skip
+            for k in COMPONENTS:
+                table.add_row(k, f"{values['component_' + k]:+.4f}")
+            console.print(table)
         if failed:
-            raise typer.Exit(1)
+            raise typer.Exit(failures([(f"{v.name} at {speed:g} m/s", f"{status}: "
+                                        f"{result.reason}")]))  # fmt: skip
 
     @app.command("map")
     def map_cmd(
-        vehicle: Annotated[str, typer.Argument(help="cornering built-in, file, or any bicycle")],
-        speeds: Annotated[str, typer.Option(help="START:STOP:N, m/s")] = "5:30:26",
-        lateral_accelerations: Annotated[str, typer.Option(help="START:STOP:N, m/s^2")] = "0:6:13",
-        longitudinal_acceleration: Annotated[float, typer.Option(help="a_x, m/s^2")] = 0.0,
-        tyre: Annotated[str | None, typer.Option(help="tyre law name for both wheels")] = None,
-        reference: Annotated[str, typer.Option(help="rear-contact or mass-centre")] = "rear-contact",
-        out: Annotated[Path | None, typer.Option(help="write .nc or .csv")] = None,
-        plot: Annotated[Path | None, typer.Option(help="directory for contour plots")] = None,
-        as_json: Annotated[bool, typer.Option("--json")] = False,
+        vehicle: _VehicleArg,
+        speeds: Annotated[str, typer.Option(
+            help="START:STOP:N or a comma list, m/s, 0 < V <= 100")] = "5:30:26",
+        lateral_accelerations: Annotated[str, typer.Option(
+            help="START:STOP:N or a comma list, m/s^2, |a_y| <= 50")] = "0:6:13",
+        longitudinal_acceleration: Annotated[float, typer.Option(
+            help="longitudinal acceleration a_x, m/s^2, |a_x| <= 50")] = 0.0,
+        tyre: _TyreOpt = None,
+        reference: _ReferenceOpt = "rear-contact",
+        out: Annotated[Path | None, typer.Option(
+            help="write the grid: .nc (NetCDF, units in attrs) or .csv (units in the column "
+            "names, angles in deg)")] = None,
+        plot: Annotated[Path | None, typer.Option(
+            help="folder for the contour plots (SVG)")] = None,
+        as_json: JsonOpt = False,
     ) -> None:
-        """Trim and decomposition over speed x lateral acceleration (seed 003 Figs 5-14)."""
+        """Trim and decomposition over speed x lateral acceleration (Cossalter et al. (2010)
+        Figs 5-14). Exit 1 when some points have no equilibrium (listed on stderr)."""
+        import numpy as np
+        import xarray as xr
         from rich.progress import Progress
 
-        from singletrack.report.figures.trim import contour_figure
         from singletrack.steady.maps import trim_map, write_map
+        from singletrack.vehicles.cornering import load_cornering_vehicle
 
+        V = parse_range(speeds, "--speeds", minimum=0.0, maximum=SPEED_MAX,
+                        exclusive_minimum=True, unit="m/s")  # fmt: skip
+        A = parse_range(lateral_accelerations, "--lateral-accelerations",
+                        minimum=-ACCELERATION_MAX, maximum=ACCELERATION_MAX, unit="m/s^2")  # fmt: skip
+        if V.size * A.size > settings.max_points:
+            raise ParameterError(f"--speeds x --lateral-accelerations: {V.size * A.size} points: "
+                                 f"expected at most {settings.max_points} (singletrack "
+                                 "--max-points N raises the cap)")  # fmt: skip
+        check(longitudinal_acceleration, "--longitudinal-acceleration",
+              minimum=-ACCELERATION_MAX, maximum=ACCELERATION_MAX, unit="m/s^2")  # fmt: skip
+        _reference(reference)
+        check_out(out, (".nc", ".csv"))
+        check_out(plot, (), "--plot", folder=True)
         v = load_cornering_vehicle(vehicle, tyre)
-        V = parse_range(speeds)
-        A = parse_range(lateral_accelerations, "--lateral-accelerations")
-        import xarray as xr
 
         # solved in a few blocks of speeds (each one vectorised call) so the bar moves
         blocks = np.array_split(V, min(len(V), 8))
-        with Progress(console=Console(stderr=True)) as bar:
+        with Progress(console=err_console, transient=True) as bar:
             task = bar.add_task("trim map", total=len(blocks) + 1 + (1 if plot else 0))
             parts = []
             for block in blocks:
@@ -130,24 +225,43 @@ def register(app: typer.Typer) -> None:
                 write_map(ds, out)
             bar.advance(task)
             if plot is not None:
-                plot.mkdir(parents=True, exist_ok=True)
-                save_figure(contour_figure(ds, "steer_torque"), plot / "steer_torque.svg")
-                for k in ds.component.values:
-                    save_figure(
-                        contour_figure(ds, "components", str(k)), plot / f"component_{k}.svg"
-                    )
-                save_figure(contour_figure(ds, "normal_trail"), plot / "normal_trail.svg")
+                from singletrack.files import atomic_folder
+                from singletrack.report.figures.trim import contour_figure
+
+                with atomic_folder(plot) as tmp:
+                    save_figure(contour_figure(ds, "steer_torque"), tmp / "steer_torque.svg")
+                    for k in ds.component.values:
+                        save_figure(contour_figure(ds, "components", str(k)),
+                                    tmp / f"component_{k}.svg")  # fmt: skip
+                    save_figure(contour_figure(ds, "normal_trail"), tmp / "normal_trail.svg")
                 bar.advance(task)
-        failed = int((ds.status != 0).sum())
+        failed_mask = ds.status.values == 1  # no equilibrium (beyond friction keeps numbers)
+        failed = int(failed_mask.sum())
         if as_json:
-            emit_json({"vehicle": v.name, "speeds": V.tolist(), "lateral_accelerations": A.tolist(),
-                       "steer_torque": ds.steer_torque.values.tolist(),
-                       "status": ds.status.values.tolist(), "failed_points": failed,
-                       "reasons": [r for r in np.unique(ds.reason.values) if r]})  # fmt: skip
-            return
-        console.print(f"{v.name}: {ds.sizes['speed']} x {ds.sizes['lateral_acceleration']} points, "
-                      f"{failed} not converged" + (f"; wrote {out}" if out else ""))  # fmt: skip
+            emit_json({"vehicle": v.name, "speeds_mps": V.tolist(),
+                       "lateral_accelerations_mps2": A.tolist(),
+                       "steer_torque_Nm": ds.steer_torque.values.tolist(),
+                       "status": [[str(s) for s in row] for row in _status_words(ds)],
+                       "reason": ds.reason.values.tolist(), "failed_points": failed,
+                       "out": None if out is None else str(out)})  # fmt: skip
+        else:
+            console.print(f"{v.name}: {ds.sizes['speed']} x {ds.sizes['lateral_acceleration']} "
+                          f"points, {failed} without an equilibrium"
+                          + (f"; wrote {out}" if out else ""))  # fmt: skip
+            if out is None and plot is None:
+                console.print("hint: --out FILE.nc or FILE.csv keeps the grid, --plot FOLDER "
+                              "draws it")  # fmt: skip
         if failed:
-            for r in np.unique(ds.reason.values):
-                if r:
-                    console.print(f"  {r}")
+            idx = np.argwhere(failed_mask)
+            items = [(f"{V[i]:g} m/s, a_y = {A[j]:g} m/s^2", str(ds.reason.values[i, j]))
+                     for i, j in idx[:20]]  # fmt: skip
+            if len(idx) > 20:
+                items.append((f"{len(idx) - 20} more points", "see status and reason in --out"))
+            raise typer.Exit(failures(items))
+
+
+def _status_words(ds: object) -> list[list[str]]:
+    from singletrack.steady.maps import STATUS_CODES
+
+    words = {code: word for word, code in STATUS_CODES.items()}
+    return [[words.get(int(c), str(c)) for c in row] for row in ds.status.values]  # type: ignore[attr-defined]

@@ -5,22 +5,27 @@ from __future__ import annotations
 import math
 
 import typer
-from rich.table import Table
 
-from singletrack.cli._common import (
-    JsonOpt,
-    VehicleArg,
-    console,
-    emit_json,
-)
+from singletrack.cli._common import JsonOpt, VehicleArg, console, emit_json
 
 __all__ = ["register"]
+
+#: Units of the derived quantities (Meijaard et al. (2007) Appendix A symbols).
+DERIVED_UNITS = {
+    "mT": "kg", "xT": "m", "zT": "m", "h": "m", "ITxx": "kg m^2", "ITxz": "kg m^2",
+    "ITzz": "kg m^2", "mA": "kg", "xA": "m", "zA": "m", "IAxx": "kg m^2", "IAxz": "kg m^2",
+    "IAzz": "kg m^2", "uA": "m", "IAll": "kg m^2", "IAlx": "kg m^2", "IAlz": "kg m^2", "mu": "1",
+    "SR": "kg m", "SF": "kg m", "ST": "kg m", "SA": "kg m", "head_angle": "rad",
+    "head_angle_deg": "deg", "mechanical_trail": "m",
+}  # fmt: skip
 
 
 def register(app: typer.Typer) -> None:
     @app.command()
     def vehicles(as_json: JsonOpt = False) -> None:
         """List the built-in vehicles."""
+        from rich.table import Table
+
         from singletrack.vehicles import builtin_vehicles
 
         found = builtin_vehicles()
@@ -32,10 +37,11 @@ def register(app: typer.Typer) -> None:
             table.add_row(name, desc)
         console.print(table)
 
-
     @app.command()
     def show(vehicle: VehicleArg, as_json: JsonOpt = False) -> None:
-        """Parameters and derived quantities of a vehicle."""
+        """Parameters and derived quantities of a vehicle (Meijaard et al. (2007) symbols)."""
+        from rich.table import Table
+
         from singletrack.vehicles import PARAMETER_UNITS, derived_quantities, load_vehicle
 
         bike = load_vehicle(vehicle)
@@ -48,18 +54,18 @@ def register(app: typer.Typer) -> None:
                     "description": bike.description,
                     "source": bike.source,
                     "parameters": bike.as_dict(),
+                    "parameter_units": {k: PARAMETER_UNITS[k] for k in bike.as_dict()},
                     "derived": derived,
+                    "derived_units": {k: DERIVED_UNITS.get(k, "") for k in derived},
                 }
             )
             return
-        console.print(f"[bold]{bike.name}[/bold]: {bike.description}")
+        console.print(f"{bike.name}: {bike.description}")
         table = Table("parameter", "value", "unit", title="benchmark parameters (z down)")
         for k, v in bike.as_dict().items():
             table.add_row(k, f"{v:.6g}", PARAMETER_UNITS[k])
         console.print(table)
-        table = Table("derived", "value", title="derived quantities")
+        table = Table("derived", "value", "unit", title="derived quantities")
         for k, v in derived.items():
-            table.add_row(k, f"{v:.6g}")
+            table.add_row(k, f"{v:.6g}", DERIVED_UNITS.get(k, ""))
         console.print(table)
-
-

@@ -1,0 +1,7 @@
+"""``python -m singletrack.cli``: the same as the ``singletrack`` command."""
+
+import sys
+
+from singletrack.cli import main
+
+sys.exit(main())
