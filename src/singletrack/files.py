@@ -183,7 +183,7 @@ def read_toml(path: str | os.PathLike[str], max_bytes: int = MAX_INPUT_BYTES) ->
     >>> read_toml(f)  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    singletrack.errors.DataFormatError: ...x.toml: line 3: not valid TOML (...)
+    singletrack.errors.DataFormatError: ...x.toml: not valid TOML at line 3 (...)
     """
     text = read_text(path, max_bytes)
     try:
@@ -191,16 +191,16 @@ def read_toml(path: str | os.PathLike[str], max_bytes: int = MAX_INPUT_BYTES) ->
     except tomllib.TOMLDecodeError as exc:
         message = str(exc)
         line = getattr(exc, "lineno", None)
-        where = ""
+        where = " "
         if line is None and "(at line " in message:
             where_text = message.rsplit("(at line ", 1)[1].split(",")[0].rstrip(")")
             line = int(where_text) if where_text.isdigit() else None
         if line is None and "(at end of document)" in message:
             line = text.count("\n") + 1
         if line is not None:
-            where = f" line {line}:"
+            where = f" at line {line} "
         brief = message.split(" (at ")[0]
-        raise DataFormatError(f"{path}:{where} not valid TOML ({brief})") from None
+        raise DataFormatError(f"{path}: not valid TOML{where}({brief})") from None
 
 
 # ---------------------------------------------------------------------------------------------

@@ -89,7 +89,7 @@ def reduce_signals(meta: TrialMeta, signals: Mapping[str, np.ndarray], g: float 
         periods = [(max(t[0], s), min(t[-1], e)) for s, e in meta.steady_periods]
     else:
         # 1 s moving means, so that sensor noise does not break the runs
-        k = max(1, round(1.0 / dt))
+        k = max(1, min(round(1.0 / dt), len(r_all)))  # a short trial: no longer than it
         r_smooth = np.convolve(r_all, np.ones(k) / k, mode="same")
         with np.errstate(divide="ignore", invalid="ignore"):
             smooth = u / np.abs(r_smooth)
