@@ -17,6 +17,7 @@ from singletrack.errors import (
     SingletrackError,
     UnknownVehicleError,
 )
+
 # the flat API is imported on first use (PEP 562), so that ``import singletrack`` and
 # ``singletrack --help`` do not pay for scipy, python-control or xarray
 _LAZY = {

@@ -557,5 +557,13 @@ def dataset_units(ds: Any) -> dict[str, str]:
     return {str(k): str(ds[k].attrs.get("units", DEFAULT_UNITS.get(str(k), ""))) for k in names}
 
 
-__all__ += ["DEFAULT_UNITS", "Terminated", "UNIT_SUFFIX", "dataset_units", "frame_with_units",
-            "read_bytes", "unit_name", "write_with"]
+__all__ += [
+    "DEFAULT_UNITS",
+    "UNIT_SUFFIX",
+    "Terminated",
+    "dataset_units",
+    "frame_with_units",
+    "read_bytes",
+    "unit_name",
+    "write_with",
+]

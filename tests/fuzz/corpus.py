@@ -97,9 +97,8 @@ def benchmark_txt() -> dict[str, tuple[bytes, str]]:
 
 
 def cornering_toml() -> dict[str, tuple[bytes, str]]:
-    import tomllib
-
     import tomli_w
+    import tomllib
 
     from singletrack.vehicles.cornering import cornering_catalogue
 

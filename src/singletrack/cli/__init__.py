@@ -80,7 +80,8 @@ def _crash_report(exc: BaseException) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     """Console-script entry point with the exit policy of the module docstring."""
-    import click
+    import typer
+    from typer.exceptions import TyperException
 
     from singletrack.files import Terminated, terminate_on_sigterm
 
@@ -91,13 +92,14 @@ def main(argv: list[str] | None = None) -> int:
     except SingletrackError as exc:
         _say(f"singletrack: error: {_line(exc)}")
         return EXIT_BAD_INPUT
-    except click.exceptions.Exit as exc:
-        return int(exc.exit_code or 0)
-    except click.exceptions.Abort:
+    except typer.Exit as exc:
+        return int(getattr(exc, "exit_code", 0) or 0)
+    except typer.Abort:
         _say("singletrack: interrupted")
         return 130
-    except click.ClickException as exc:  # usage errors: one line instead of a boxed message
-        _say(f"singletrack: error: {_line(exc.format_message())} (see singletrack --help)")
+    except TyperException as exc:  # usage errors: one line instead of a boxed message
+        message = exc.format_message() if hasattr(exc, "format_message") else str(exc)
+        _say(f"singletrack: error: {_line(message)} (see singletrack --help)")
         return EXIT_BAD_INPUT
     except Terminated as exc:
         return int(exc.code) if isinstance(exc.code, int) else 143
