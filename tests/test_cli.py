@@ -15,9 +15,20 @@ from singletrack.vehicles import builtin_vehicles, derived_quantities, load_vehi
 
 
 def _json(run_cli, argv):
+    """The JSON of a verb with its unit-carrying keys (docs/conventions.md) mapped back to the
+    library's ``to_dict()`` names, so that it compares with the API."""
+    from singletrack.cli.linear import _CRITICAL_UNITS, _EIG_UNITS, _VALIDATION_UNITS
+
     code, out, err = run_cli(argv)
     assert code == 0, err
-    return json.loads(out)
+    back = {v: k for m in (_EIG_UNITS, _CRITICAL_UNITS, _VALIDATION_UNITS) for k, v in m.items()}
+
+    def plain(x):
+        if isinstance(x, dict):
+            return {back.get(k, k): plain(v) for k, v in x.items()}
+        return x
+
+    return plain(json.loads(out))
 
 
 def _one_error_line(code, out, err):
@@ -173,7 +184,7 @@ def test_report_writes_self_contained_html(run_cli, tmp_path):
         ),
         pytest.param(["critical-speeds", "benchmark", "--range", "5"], "--range", id="range-5"),
         pytest.param(
-            ["critical-speeds", "benchmark", "--range", "5:1"], "search range", id="range-5:1"
+            ["critical-speeds", "benchmark", "--range", "5:1"], "LOW < HIGH", id="range-5:1"
         ),
         pytest.param(["eig", "no-such-bike"], "no-such-bike", id="unknown-vehicle"),
     ],

@@ -57,7 +57,7 @@ EXPECTED = {
 
 def test_corpus_is_complete():
     """At least 12 broken files, TOML and .txt, every one with an expectation here."""
-    files = sorted(p.name for p in BAD_DIR.iterdir())
+    files = sorted(p.name for p in BAD_DIR.iterdir() if p.is_file())
     assert len(files) >= 12
     assert set(files) == set(EXPECTED)
     assert any(f.endswith(".toml") for f in files) and any(f.endswith(".txt") for f in files)

@@ -14,7 +14,19 @@ from singletrack.vehicles import load_vehicle
 
 def run_json(capsys, args):
     assert main(args) in (0, None)
-    return json.loads(capsys.readouterr().out)
+    from singletrack.cli.balance import _BALANCE_UNITS, _PATHS_UNITS, _RIDE_UNITS
+
+    back = {v: k for m in (_BALANCE_UNITS, _PATHS_UNITS, _RIDE_UNITS) for k, v in m.items()}
+    back.update({"speed_mps": "speed", "time_s": "t", "moments_Nm": "moments", "peak_Nm": "peak",
+                 "rsb1_speed_of_largest_b_u_below_crossover_mps":
+                 "rsb1_speed_of_largest_b_u_below_crossover"})
+
+    def plain(x):  # unit-carrying keys (docs/conventions.md) back to the library's names
+        if isinstance(x, dict):
+            return {back.get(k, k): plain(v) for k, v in x.items()}
+        return x
+
+    return plain(json.loads(capsys.readouterr().out))
 
 
 def test_balance_json_equals_api(capsys):

@@ -123,12 +123,12 @@ def test_cli_steady_table_and_status(run_cli):
     ("argv", "pattern"),
     [
         (["--speed", "4", "--radius", "12", "--roll", "3", "--rider-lean", "1"], "not both"),
-        (["--speed", "0", "--radius", "12"], "--speed 0: expected a speed > 0"),
-        (["--speed", "4", "--radius", "0"], "--radius 0: expected a finite, non-zero"),
+        (["--speed", "0", "--radius", "12"], "--speed 0: expected a finite number in (0, 100] m/s"),
+        (["--speed", "4", "--radius", "0"], "--radius 0: expected a finite non-zero number"),
         (["--speed", "4", "--radius", "12", "--tyre", "slick"], "tyre 'slick'"),
         (["--speed", "4", "--radius", "12", "--load-case", "x"], "load case 'x' is unknown"),
-        (["--speed", "4", "--radius", "12", "--roll", "95"], "--roll 95: expected an angle"),
-        (["--speed", "-4", "--radius", "12"], "--speed -4: expected a speed > 0"),
+        (["--speed", "4", "--radius", "12", "--roll", "95"], "--roll 95: expected a finite number in (-90, 90) deg"),
+        (["--speed", "-4", "--radius", "12"], "--speed -4: expected a finite number in (0, 100] m/s"),
         # usage errors (typer's) are one line too
         (["--speed", "abc", "--radius", "12"], "Invalid value for '--speed'"),
         (["--radius", "12"], "Missing option '--speed'"),
