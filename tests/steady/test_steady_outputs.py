@@ -127,7 +127,8 @@ def test_cli_steady_table_and_status(run_cli):
         (["--speed", "4", "--radius", "0"], "--radius 0: expected a finite non-zero number"),
         (["--speed", "4", "--radius", "12", "--tyre", "slick"], "tyre 'slick'"),
         (["--speed", "4", "--radius", "12", "--load-case", "x"], "load case 'x' is unknown"),
-        (["--speed", "4", "--radius", "12", "--roll", "95"], "--roll 95: expected a finite number in (-90, 90) deg"),
+        (["--speed", "4", "--radius", "12", "--roll", "95"],
+         "--roll 95: expected a finite number in (-90, 90)"),
         (["--speed", "-4", "--radius", "12"], "--speed -4: expected a finite number in (0, 100] m/s"),
         # usage errors (typer's) are one line too
         (["--speed", "abc", "--radius", "12"], "Invalid value for '--speed'"),
@@ -155,7 +156,7 @@ def test_cli_ratios_writes_csv_plot_and_json(run_cli, tmp_path):
             "2:8:7",
             "--tyre",
             "idealized,roland",
-            "--rider-lean-deg",
+            "--rider-leans",
             "-3,0,3",
             "--out",
             out,
@@ -188,9 +189,9 @@ def test_cli_ratios_bad_input(run_cli, tmp_path):
     code, _, err = run_cli(
         ["ratios", "mtb-instrumented", "--speeds", "0:5:3", "--out", tmp_path / "x.csv"]
     )
-    assert code == 2 and "expected speeds > 0" in err and one_line(err)
-    code, _, err = run_cli(["ratios", "mtb-instrumented"])
-    assert code == 2 and "Missing option '--out'" in err and one_line(err)
+    assert code == 2 and "expected a finite number in (0, 100] m/s" in err and one_line(err)
+    code, out, err = run_cli(["ratios", "mtb-instrumented"])  # no --out: a summary and the hint
+    assert code == 0 and "hint: --out" in out
     assert not (tmp_path / "x.csv").exists()  # nothing half-written
 
 
