@@ -518,9 +518,8 @@ def unit_name(name: str, unit: str) -> str:
     suffix = UNIT_SUFFIX.get(unit)
     if suffix is None:
         raise ValueError(f"column {name!r}: unit {unit!r} has no file-name suffix")
-    for known in set(UNIT_SUFFIX.values()):
-        if name.endswith(f"_{known}"):
-            return name
+    if name.endswith(f"_{suffix}"):
+        return name
     return f"{name}_{suffix}"
 
 

@@ -100,15 +100,21 @@ def test_cli_steady_json_equals_api(run_cli):
     api = steady_turn(
         "mtb-instrumented", 5.0, -12.19, math.radians(-2.0), tyres="roland", load_case="subject-2"
     )
-    for key, value in api.to_dict().items():
-        assert got[key] == value, key
+    from singletrack.cli.steady import _rows
+
+    rows = _rows(api)  # the API's quantities under their unit-carrying names, angles in deg
+    assert len(rows) == 19
+    for name, value, _ in rows:
+        assert got[name] == value, name
+    assert got["steer_deg"] == math.degrees(float(api.steer))
     assert got["status"] == "ok" and got["mode"] == "prediction"
     got = _json(
         run_cli,
         ["steady", "mtb-instrumented", "--speed", "4", "--radius", "12", "--roll", "9", "--json"],
     )
     api = steady_turn_from_roll("mtb-instrumented", 4.0, 12.0, math.radians(9.0))
-    assert got["steer"] == float(api.steer) and got["rider_lean"] == float(api.rider_lean)
+    assert got["steer_deg"] == math.degrees(float(api.steer))
+    assert got["rider_lean_deg"] == math.degrees(float(api.rider_lean))
     assert got["mode"] == "comparison"
 
 
@@ -168,13 +174,13 @@ def test_cli_ratios_writes_csv_plot_and_json(run_cli, tmp_path):
     ds = handling_ratios(
         "mtb-instrumented", SPEEDS, 12.0, np.radians([-3, 0, 3]), ["idealized", "roland"]
     )
-    assert (
-        got["torque_per_lateral_acceleration"] == ds.torque_per_lateral_acceleration.values.tolist()
-    )
-    assert (
-        got["steer_per_lateral_acceleration"] == ds.steer_per_lateral_acceleration.values.tolist()
-    )
-    assert got["rider_lean_deg"] == pytest.approx([-3.0, 0.0, 3.0], abs=1e-12)
+    points = pd.DataFrame(got["points"])
+    table = ratios_table(ds)
+    np.testing.assert_array_equal(points["torque_per_lateral_acceleration_Nm_s2_per_m"],
+                                  table["torque_per_lateral_acceleration_Nm_s2_per_m"])
+    np.testing.assert_array_equal(points["steer_per_lateral_acceleration_deg_s2_per_m"],
+                                  table["steer_per_lateral_acceleration_deg_s2_per_m"])
+    assert sorted(set(points["rider_lean_deg"])) == pytest.approx([-3.0, 0.0, 3.0], abs=1e-12)
     assert len(pd.read_csv(out)) == 2 * 3 * 7
     assert plot.read_text().lstrip().startswith("<?xml")
 
@@ -242,9 +248,15 @@ def test_report_section_matches_api_and_cli(run_cli):
                 "--json",
             ],
         )
+        from singletrack.cli.steady import _rows
+
+        cli_values = {name: v for name, v, _ in _rows(api)}
         for (key, _, factor, _), cell in zip(WORKED_COLUMNS, row[1:], strict=False):
             value = float(getattr(api, key))
-            assert cli[key] == value, (tyre, key)
+            name = key + "_deg" if f"{key}_deg" in cli_values else next(
+                n for n in cli_values if n.startswith(key + "_") or n == key)
+            expected = math.degrees(value) if name.endswith("_deg") else value
+            assert cli[name] == pytest.approx(expected, rel=1e-15, abs=0), (tyre, key)
             assert float(cell) == pytest.approx(value * factor, rel=1e-9, abs=1e-12), (tyre, key)
         assert row[-1] == "ok"
 

@@ -26,9 +26,10 @@ def test_quoted_example_rows_equal_api_and_cli(run_cli):
         code, out, _ = run_cli(argv)
         assert code == 0
         data = json.loads(out)
-        assert data["steer_torque"] == pytest.approx(float(r.steer_torque), rel=1e-12)
+        assert data["steer_torque_Nm"] == pytest.approx(float(r.steer_torque), rel=1e-12)
         for k in COMPONENTS:
-            assert data[f"component_{k}"] == pytest.approx(float(r.components[k]), rel=1e-12)
+            assert data[f"component_{k}_Nm"] == pytest.approx(float(r.components[k]), rel=1e-12)
+            assert data["components_Nm"][k] == data[f"component_{k}_Nm"]
 
 
 def test_cli_trim_point_without_equilibrium_exits_1(run_cli):
@@ -47,8 +48,9 @@ def test_cli_map_carries_on_past_failed_points(run_cli, tmp_path):
     import xarray as xr
 
     out_file = tmp_path / "m.nc"
-    code, _out, _err = run_cli(["map", "benchmark", "--speeds", "1:5:3", "--lateral-accelerations",
-                              "0:30:3", "--out", out_file])  # fmt: skip
-    assert code == 0 and out_file.exists()
+    code, _out, err = run_cli(["map", "benchmark", "--speeds", "1:5:3", "--lateral-accelerations",
+                               "0:30:3", "--out", out_file])  # fmt: skip
+    # the points without an equilibrium are listed on stderr, exit 1; the file is whole
+    assert code == 1 and out_file.exists() and "no result" in err
     ds = xr.open_dataset(out_file, engine="scipy")
     assert (ds.status.values != 0).any() and (ds.status.values == 0).any()

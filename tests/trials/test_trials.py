@@ -256,5 +256,5 @@ def test_cli_prints_problems_with_brackets_intact(run_cli, tmp_path):
     (tmp_path / "bad.toml").write_text('format = "singletrack-trial/1"\n[trial]\n')
     (tmp_path / "bad.csv").write_text("time\n0\n1\n")
     code, out, err = run_cli(["trials", tmp_path])
-    assert code == 0
+    assert code == 1  # one trial usable, one not (docs/cli.md exit policy)
     assert "[bicycle]" in " ".join((out + err).split()) or "missing column" in out + err
