@@ -513,7 +513,7 @@ def unit_name(name: str, unit: str) -> str:
     >>> unit_name("steer", "rad"), unit_name("speed", "m/s"), unit_name("status", "")
     ('steer_deg', 'speed_mps', 'status')
     """
-    if not unit or unit == "1":
+    if not unit or unit in ("1", "-"):
         return name
     suffix = UNIT_SUFFIX.get(unit)
     if suffix is None:
@@ -552,8 +552,8 @@ DEFAULT_UNITS = {
 def dataset_units(ds: Any) -> dict[str, str]:
     """The unit of every variable and coordinate of an xarray dataset (``attrs["units"]``, else
     :data:`DEFAULT_UNITS`)."""
-    names = list(ds.variables)
-    return {str(k): str(ds[k].attrs.get("units", DEFAULT_UNITS.get(str(k), ""))) for k in names}
+    return {str(k): str(ds[k].attrs.get("units") or DEFAULT_UNITS.get(str(k), ""))
+            for k in ds.variables}
 
 
 __all__ += [

@@ -37,6 +37,13 @@ _UNITS = {
     "rider_lean": "rad", "steer_torque": "N m", "acceleration_index": "N m s^2/m",
     "normal_trail": "m", "ground_steer": "rad", "drag": "N", "speed": "m/s",
     "lateral_acceleration": "m/s^2", "longitudinal_acceleration": "m/s^2",
+    "radius_rear_contact": "m", "radius_mass_centre": "m", "speed_rear_contact": "m/s",
+    "speed_mass_centre": "m/s", "rider_offset": "m",
+    **{f"component_{k}": "N m" for k in COMPONENTS},
+    **{f"{w}_{q}": u for w in ("rear", "front") for q, u in (
+        ("alpha", "rad"), ("gamma", "rad"), ("N", "N"), ("kappa", "1"), ("Fx", "N"),
+        ("Fy", "N"), ("Mz", "N m"), ("My", "N m"), ("v_long", "m/s"), ("contact_x", "m"),
+        ("contact_y", "m"))},
 }  # fmt: skip
 
 
