@@ -35,25 +35,18 @@ from __future__ import annotations
 
 import atexit
 import contextlib
-import io
-import json
 import math
 import os
-import shutil
-import signal
 import stat
 import sys
-import tempfile
 from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import IO, Any
 
 from singletrack.errors import DataFormatError, ParameterError
 
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
+# json, shutil, signal, tempfile and tomllib are imported where used: `singletrack --help`
+# loads this module and should not pay for them
 
 __all__ = [
     "MAX_INPUT_BYTES",
@@ -185,6 +178,11 @@ def read_toml(path: str | os.PathLike[str], max_bytes: int = MAX_INPUT_BYTES) ->
     ...
     singletrack.errors.DataFormatError: ...x.toml: not valid TOML at line 3 (...)
     """
+    if sys.version_info >= (3, 11):
+        import tomllib
+    else:  # pragma: no cover
+        import tomli as tomllib
+
     text = read_text(path, max_bytes)
     try:
         return tomllib.loads(text)
@@ -292,6 +290,8 @@ _LIVE: set[str] = set()
 
 
 def _cleanup_live() -> None:
+    import shutil
+
     for p in list(_LIVE):
         with contextlib.suppress(OSError):
             if os.path.isdir(p) and not os.path.islink(p):
@@ -311,6 +311,7 @@ class Terminated(SystemExit):
 def terminate_on_sigterm() -> None:
     """Turn SIGTERM into :class:`Terminated` (a ``SystemExit``) so that the atomic writers'
     cleanup runs and no temporary file is left behind. Main thread only."""
+    import signal
 
     def handler(signum: int, frame: Any) -> None:
         _cleanup_live()
@@ -365,6 +366,8 @@ def atomic_file(path: str | os.PathLike[str], mode: int = 0o644) -> Iterator[Pat
     ``O_EXCL`` (so a planted symlink is never followed) and keeps the target's suffix (so
     writers that choose a format by suffix see the right one).
     """
+    import tempfile
+
     path = Path(path)
     if path.is_dir():
         raise ParameterError(f"{path}: is a folder: expected a file name")
@@ -412,6 +415,9 @@ def atomic_write_text(path: str | os.PathLike[str], text: str) -> None:
 def atomic_folder(path: str | os.PathLike[str]) -> Iterator[Path]:
     """A temporary folder beside ``path`` to fill; swapped in for ``path`` (whose old content,
     if any, is removed) when the block ends without an exception, removed otherwise."""
+    import shutil
+    import tempfile
+
     path = Path(path)
     if path.exists() and not path.is_dir():
         raise ParameterError(f"{path}: exists and is not a folder")
@@ -469,6 +475,9 @@ def json_clean(x: Any) -> Any:
 def write_json(payload: Any, stream: IO[str] | None = None, chunk: int = 1 << 20) -> None:
     """Stream ``payload`` as indented JSON (NaN/inf as ``null``) in chunks of about ``chunk``
     characters, so the size of one write is bounded whatever the size of the document."""
+    import io
+    import json
+
     out = sys.stdout if stream is None else stream
     buf = io.StringIO()
     size = 0
