@@ -85,14 +85,15 @@ def test_cli_master_json_equals_api(run_cli, tmp_path):
                             "0.5,1", "--json", "--out", tmp_path / "m.csv"])  # fmt: skip
     assert code == 0
     data = json.loads(out)
-    assert data["f1_zero"] == pytest.approx(api.attrs["f1_zero"], rel=1e-12)
-    np.testing.assert_allclose(data["torque_shifted"], api.torque_shifted.values, rtol=1e-12)
-    assert (tmp_path / "m.csv").read_text().startswith("radius,lateral_acceleration")
+    assert data["f1_zero_Nm2"] == pytest.approx(api.attrs["f1_zero"], rel=1e-12)
+    np.testing.assert_allclose(data["torque_shifted_Nm"], api.torque_shifted.values, rtol=1e-12)
+    # units in the CSV header (docs/conventions.md)
+    assert (tmp_path / "m.csv").read_text().startswith("radius_m,lateral_acceleration_mps2")
 
 
 def test_cli_master_bad_input(run_cli, tmp_path):
     code, _, err = run_cli(["master", "benchmark", "--radii", "-30,60"])
-    assert code == 2 and "expected positive radii" in err
+    assert code == 2 and "--radii -30: expected a finite number in (0, 100000] m" in err
     code, _, err = run_cli(["master", "benchmark", "--out", tmp_path / "m.txt"])
     assert code == 2 and "expected a .nc or .csv" in err
     assert not (tmp_path / "m.txt").exists()

@@ -245,6 +245,6 @@ def test_map_csv_keeps_failed_points(tmp_path):
     path = write_map(ds, tmp_path / "m.csv")
     frame = pd.read_csv(path)
     assert len(frame) == 6
-    assert (frame.status != 0).any() and "component_N" in frame.columns
+    assert (frame.status != 0).any() and "component_N_Nm" in frame.columns
     bad = frame[frame.status != 0]
     assert bad.reason.notna().all()
