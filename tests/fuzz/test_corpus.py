@@ -136,3 +136,21 @@ def test_empty_folder_exit_2(tmp_path):
     assert_policy(code, out, err, 2, "no usable trial")
 
 
+
+
+def test_critical_speeds_with_huge_g_refused():
+    """Issue class 'tracebacks': `critical-speeds` with g = 1e300 in the vehicle file."""
+    code, out, err = cli(["critical-speeds", BAD / "vehicle-toml" / "g-huge.toml"])
+    assert_policy(code, out, err, 2, "'benchmark.g'")
+
+
+def test_trial_subject_with_markup_printed_as_text(tmp_path):
+    """Issue class 'tracebacks': a trial subject containing [/bold] is printed as text."""
+    folder = tmp_path / "t"
+    assert cli(["synth-trials", folder, "--noise", "0"])[0] == 0
+    for meta in folder.glob("*.toml"):
+        text = meta.read_text(encoding="utf-8").replace('subject = "1"', 'subject = "[/bold]"')
+        meta.write_text(text, encoding="utf-8")
+    code, out, err = cli(["trials", folder, "--tyre", "idealized"])
+    assert_policy(code, out, err, 0)
+    assert "[/bold]" in out
