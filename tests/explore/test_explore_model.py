@@ -25,8 +25,8 @@ from singletrack.explore import model as m
 from singletrack.linear.validation import validation_model
 from singletrack.steady.trim import COMPONENTS, trim
 from singletrack.vehicles import read_toml, read_vehicle_file
-from singletrack.vehicles.description import read_cornering_toml
 from singletrack.vehicles.derived import derived_quantities
+from singletrack.vehicles.description import read_cornering_toml
 
 LIBRARY = Path(str(resources.files("singletrack.vehicles") / "library"))
 BAD = Path(__file__).resolve().parents[1] / "data" / "bad"

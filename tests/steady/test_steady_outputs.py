@@ -53,8 +53,8 @@ def test_csv_round_trip(tmp_path):
     path = write_ratios_csv(ds, tmp_path / "r.csv")
     back = pd.read_csv(path)
     assert len(back) == 2 * 1 * 3 * 7
-    row = back[(back.tyre == "cain2012-sharp") & np.isclose(back.rider_lean_deg, -3) & (back.speed_m_s == 5)]
-    sel = ds.sel(tyre="cain2012-sharp", speed=5.0).isel(radius=0, rider_lean=0)
+    row = back[(back.tyre == "sharp") & np.isclose(back.rider_lean_deg, -3) & (back.speed_mps == 5)]
+    sel = ds.sel(tyre="sharp", speed=5.0).isel(radius=0, rider_lean=0)
     assert float(row.torque_per_lateral_acceleration_Nm_s2_per_m.iloc[0]) == pytest.approx(
         float(sel.torque_per_lateral_acceleration), rel=1e-15
     )
@@ -100,14 +100,19 @@ def test_cli_steady_json_equals_api(run_cli):
     api = steady_turn(
         "mtb-instrumented", 5.0, -12.19, math.radians(-2.0), tyres="roland", load_case="subject-2"
     )
-    for key, value in api.to_dict().items():
-        assert got[key] == value, key
+    from singletrack.cli.steady import _rows
+
+    rows = _rows(api)  # the API's quantities under their unit-carrying names, angles in deg
+    assert len(rows) == 19
+    for name, value, _ in rows:
+        assert got[name] == value, name
+    assert got["steer_deg"] == math.degrees(float(api.steer))
     assert got["status"] == "ok" and got["mode"] == "prediction"
     got = _json(
         run_cli,
         ["steady", "mtb-instrumented", "--speed", "4", "--radius", "12", "--roll", "-9", "--json"],
     )
-    api = steady_turn_from_roll("mtb-instrumented", 4.0, 12.0, math.radians(-9.0))
+    api = steady_turn_from_roll("mtb-instrumented", 4.0, 12.0, math.radians(9.0))
     assert got["steer_deg"] == math.degrees(float(api.steer))
     assert got["rider_lean_deg"] == math.degrees(float(api.rider_lean))
     assert got["mode"] == "comparison"
@@ -124,12 +129,13 @@ def test_cli_steady_table_and_status(run_cli):
     ("argv", "pattern"),
     [
         (["--speed", "4", "--radius", "12", "--roll", "3", "--rider-lean", "1"], "not both"),
-        (["--speed", "0", "--radius", "12"], "--speed 0: expected a speed > 0"),
-        (["--speed", "4", "--radius", "0"], "--radius 0: expected a finite, non-zero"),
+        (["--speed", "0", "--radius", "12"], "--speed 0: expected a finite number in (0, 100] m/s"),
+        (["--speed", "4", "--radius", "0"], "--radius 0: expected a finite non-zero number"),
         (["--speed", "4", "--radius", "12", "--tyre", "slick"], "tyre 'slick'"),
         (["--speed", "4", "--radius", "12", "--load-case", "x"], "load case 'x' is unknown"),
-        (["--speed", "4", "--radius", "12", "--roll", "95"], "--roll 95: expected an angle"),
-        (["--speed", "-4", "--radius", "12"], "--speed -4: expected a speed > 0"),
+        (["--speed", "4", "--radius", "12", "--roll", "95"],
+         "--roll 95: expected a finite number in (-90, 90)"),
+        (["--speed", "-4", "--radius", "12"], "--speed -4: expected a finite number in (0, 100] m/s"),
         # usage errors (typer's) are one line too
         (["--speed", "abc", "--radius", "12"], "Invalid value for '--speed'"),
         (["--radius", "12"], "Missing option '--speed'"),
@@ -156,7 +162,7 @@ def test_cli_ratios_writes_csv_plot_and_json(run_cli, tmp_path):
             "2:8:7",
             "--tyre",
             "idealized,roland",
-            "--rider-lean-deg",
+            "--rider-leans",
             "-3,0,3",
             "--out",
             out,
@@ -168,13 +174,13 @@ def test_cli_ratios_writes_csv_plot_and_json(run_cli, tmp_path):
     ds = handling_ratios(
         "mtb-instrumented", SPEEDS, 12.0, np.radians([-3, 0, 3]), ["idealized", "roland"]
     )
-    assert (
-        got["torque_per_lateral_acceleration"] == ds.torque_per_lateral_acceleration.values.tolist()
-    )
-    assert (
-        got["steer_per_lateral_acceleration"] == ds.steer_per_lateral_acceleration.values.tolist()
-    )
-    assert got["rider_lean_deg"] == pytest.approx([-3.0, 0.0, 3.0], abs=1e-12)
+    points = pd.DataFrame(got["points"])
+    table = ratios_table(ds)
+    np.testing.assert_array_equal(points["torque_per_lateral_acceleration_Nm_s2_per_m"],
+                                  table["torque_per_lateral_acceleration_Nm_s2_per_m"])
+    np.testing.assert_array_equal(points["steer_per_lateral_acceleration_deg_s2_per_m"],
+                                  table["steer_per_lateral_acceleration_deg_s2_per_m"])
+    assert sorted(set(points["rider_lean_deg"])) == pytest.approx([-3.0, 0.0, 3.0], abs=1e-12)
     assert len(pd.read_csv(out)) == 2 * 3 * 7
     assert plot.read_text().lstrip().startswith("<?xml")
 
@@ -189,9 +195,9 @@ def test_cli_ratios_bad_input(run_cli, tmp_path):
     code, _, err = run_cli(
         ["ratios", "mtb-instrumented", "--speeds", "0:5:3", "--out", tmp_path / "x.csv"]
     )
-    assert code == 2 and "expected speeds > 0" in err and one_line(err)
-    code, _, err = run_cli(["ratios", "mtb-instrumented"])
-    assert code == 2 and "Missing option '--out'" in err and one_line(err)
+    assert code == 2 and "expected a finite number in (0, 100] m/s" in err and one_line(err)
+    code, out, err = run_cli(["ratios", "mtb-instrumented"])  # no --out: a summary and the hint
+    assert code == 0 and "hint: --out" in out
     assert not (tmp_path / "x.csv").exists()  # nothing half-written
 
 
@@ -242,9 +248,15 @@ def test_report_section_matches_api_and_cli(run_cli):
                 "--json",
             ],
         )
-        assert cli == api.to_dict()
+        from singletrack.cli.steady import _rows
+
+        cli_values = {name: v for name, v, _ in _rows(api)}
         for (key, _, factor, _), cell in zip(WORKED_COLUMNS, row[1:], strict=False):
             value = float(getattr(api, key))
+            name = key + "_deg" if f"{key}_deg" in cli_values else next(
+                n for n in cli_values if n.startswith(key + "_") or n == key)
+            expected = math.degrees(value) if name.endswith("_deg") else value
+            assert cli[name] == pytest.approx(expected, rel=1e-15, abs=0), (tyre, key)
             assert float(cell) == pytest.approx(value * factor, rel=1e-9, abs=1e-12), (tyre, key)
         assert row[-1] == "ok"
 

@@ -25,11 +25,10 @@ from typing import Any
 import numpy as np
 
 from singletrack.errors import DataFormatError, ParameterError, SingletrackError
-from singletrack.vehicles.description import CorneringVehicle, is_cornering_file
-from singletrack.vehicles.library import cornering_catalogue, load_cornering_vehicle
 from singletrack.vehicles.derived import derived_quantities
+from singletrack.vehicles.description import CorneringVehicle, is_cornering_file
 from singletrack.vehicles.io import write_toml
-from singletrack.vehicles.library import as_benchmark, load_vehicle
+from singletrack.vehicles.library import as_benchmark, cornering_catalogue, load_cornering_vehicle
 from singletrack.vehicles.parameters import (
     BENCHMARK_PARAMETER_NAMES,
     PARAMETER_DESCRIPTIONS,

@@ -32,11 +32,11 @@ from singletrack.vehicles.rider import add_rider
 from singletrack.vehicles.static_loads import StaticLoads, read_steady_toml
 
 __all__ = [
-    "cornering_catalogue",
     "RIDER_COMBINATIONS",
     "STRICT",
     "as_benchmark",
     "builtin_vehicles",
+    "cornering_catalogue",
     "is_builtin",
     "load_cornering_vehicle",
     "load_steady_vehicle",
