@@ -30,9 +30,9 @@ import pytest
 from singletrack.steady.simple import steady_turn
 from singletrack.steady.trim import trim
 from singletrack.vehicles import derived_quantities, load_vehicle
-from singletrack.vehicles.cornering import CorneringVehicle
+from singletrack.vehicles.description import CorneringVehicle
 from singletrack.vehicles.parameters import BenchmarkParameters
-from singletrack.vehicles.steady_vehicle import steady_vehicle_from_benchmark
+from singletrack.vehicles.static_loads import steady_vehicle_from_benchmark
 
 BENCH = load_vehicle("benchmark")
 D = derived_quantities(BENCH)
@@ -61,7 +61,7 @@ def both(radius):
     # the trim's ISO left turn (R > 0) is the simple model's turn-relative positive turn
     t = trim(TRIM_VEHICLE, SPEEDS, radius=radius)
     s = steady_turn(SIMPLE_VEHICLE, SPEEDS, radius)
-    assert (t.status == "converged").all() and (s.status == "ok").all()
+    assert (t.status == "ok").all() and (s.status == "ok").all()
     return t, s
 
 
@@ -85,7 +85,7 @@ def test_frame_roll_differs_by_the_support_line_shift(radius):
     t, s = both(radius)
     d_phi = T_C * X_T * s.steer / (POINT["w"] * H)
     tol = 2e-3 + 30 * s.roll**2  # the first-order form loses O(phi^2)
-    close(s.roll - (-t.roll), d_phi, tol)
+    close(t.roll - s.roll, d_phi, tol)  # both ISO: into the turn is -roll
     close(s.front_camber - t.tyres["front"]["gamma"], d_phi, tol)
 
 

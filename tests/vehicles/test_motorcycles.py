@@ -1,9 +1,8 @@
-"""Built-in motorcycles lumped from ../shared/data/motorcycles (issue 5, item 1): the library
+"""Built-in motorcycles lumped from tests/data/reference/motorcycles (issue 5, item 1): the library
 files are what the lumping writes, mass and mass centre are those of the raw bodies, the steer
 geometry follows from the files' points, and the parallel-axis lumping preserves inertia."""
 
 import math
-import os
 import sys
 from pathlib import Path
 
@@ -13,8 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from singletrack.errors import SingletrackError
-from singletrack.vehicles import derived_quantities
-from singletrack.vehicles.cornering import load_cornering_vehicle
+from singletrack.vehicles import derived_quantities, load_cornering_vehicle
 from singletrack.vehicles.motorcycles import (
     LIBRARY_FILES,
     Body,
@@ -30,7 +28,7 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover
     import tomli as tomllib
 
-SHARED = Path(os.environ["SINGLETRACK_SHARED_DATA"]) / "motorcycles"
+SHARED = Path(__file__).resolve().parents[2] / "tests" / "data" / "reference" / "motorcycles"
 TOURER_RAW = tomllib.loads((SHARED / "sharp-limebeer-2001-tourer.toml").read_text())
 G = 9.81
 
@@ -115,7 +113,7 @@ def test_every_builtin_motorcycle_trims_at_a_moderate_point():
 
         r = trim(load_cornering_vehicle(name), 15.0, lateral_acceleration=3.0,
                  reference="mass-centre")  # fmt: skip
-        assert r.status == "converged", (name, r.reason)
+        assert r.status == "ok", (name, r.reason)
         d = derived_quantities(load_cornering_vehicle(name).bicycle)
         assert float(d["mT"]) > 100.0
 

@@ -28,7 +28,7 @@ import xarray as xr
 
 from singletrack.errors import ParameterError
 from singletrack.steady.trim import trim
-from singletrack.vehicles.cornering import CorneringVehicle
+from singletrack.vehicles.description import CorneringVehicle
 
 __all__ = ["F1_RADIUS", "F1_SPEED", "f1_zero", "kinematic_steer", "master_curves"]
 
@@ -43,12 +43,12 @@ def f1_zero(vehicle: CorneringVehicle, **options: Any) -> float:
 
     Examples
     --------
-    >>> from singletrack.vehicles.cornering import load_cornering_vehicle
+    >>> from singletrack.vehicles import load_cornering_vehicle
     >>> round(f1_zero(load_cornering_vehicle("benchmark")), 3)
     -7.573
     """
     r = trim(vehicle, F1_SPEED, radius=F1_RADIUS, **options)
-    if str(r.status) != "converged":
+    if str(r.status) != "ok":
         raise ParameterError(f"{vehicle.name}: f1(0): the trim at {F1_SPEED} m/s on "
                              f"{F1_RADIUS:g} m did not converge ({r.reason})")  # fmt: skip
     return float(r.steer_torque) * F1_RADIUS
@@ -75,7 +75,7 @@ def master_curves(vehicle: CorneringVehicle, radii: Any, lateral_accelerations: 
 
     Examples
     --------
-    >>> from singletrack.vehicles.cornering import load_cornering_vehicle
+    >>> from singletrack.vehicles import load_cornering_vehicle
     >>> ds = master_curves(load_cornering_vehicle("benchmark"), [30.0, 60.0], [0.5, 1.0, 2.0])
     >>> bool((ds.torque_shifted_spread < 0.1 * ds.torque_spread).all())
     True
@@ -102,7 +102,7 @@ def master_curves(vehicle: CorneringVehicle, radii: Any, lateral_accelerations: 
     RR, AA = np.meshgrid(R, a, indexing="ij")
     V = np.sqrt(AA * RR)
     r = trim(vehicle, V, radius=RR, **options)
-    ok = r.status == "converged"
+    ok = r.status == "ok"
     T = np.where(ok, r.steer_torque, np.nan)
     delta = np.where(ok, r.steer, np.nan)
     T_shift = T - f1_value / RR

@@ -2,7 +2,7 @@
 
 For a speed V and one of path radius R, lateral acceleration a_y or roll angle, and a
 longitudinal acceleration a_x, :func:`trim` finds the steady state of a
-:class:`~singletrack.vehicles.cornering.CorneringVehicle` directly from the equilibrium
+:class:`~singletrack.vehicles.description.CorneringVehicle` directly from the equilibrium
 equations (no time simulation, no virtual rider), then splits the rider's steering torque into
 the components of seed 003 Fig. 4.
 
@@ -29,11 +29,13 @@ the same longitudinal slip (seed 003), otherwise the rear wheel drives and the f
 (its spin balance). The steering torque follows from the front assembly's moment balance about
 the steer axis.
 
-Solve: damped Newton over all points at once (finite-difference Jacobian, all columns in one
-stacked evaluation; each iteration works on the points not yet converged). A point that fails,
-or lands on a spurious branch (steer beyond 60 deg or a slip angle beyond 25 deg, where no tyre
-law is meant to work), is solved again by continuation from a mild turn to the asked one; if
-that fails too, it is reported with the reason.
+Solve: damped Newton over all points at once (forward-difference Jacobian, all columns in one
+stacked evaluation, evaluated together with the step that leads to its point; every
+backtracking length of the points that need one in one more evaluation; each iteration works on
+the points not yet converged). A point that fails, stops making progress (less than 10 % over
+four iterations) or lands on a spurious branch (steer beyond 60 deg or a slip angle beyond
+25 deg, where no tyre law is meant to work), is solved again by continuation from a mild turn
+to the asked one; if that fails too, it is reported with the reason.
 
 Decomposition (seed 003 Fig. 4): each component is the moment an effect exerts on the front
 assembly (front frame and front wheel) about the steer axis, ISO sign (positive steers left,
@@ -52,12 +54,42 @@ from typing import Any, Literal
 import numpy as np
 
 from singletrack.errors import ParameterError
-from singletrack.vehicles.cornering import CorneringVehicle
 from singletrack.vehicles.derived import derived_quantities
+from singletrack.vehicles.description import CorneringVehicle
 
 __all__ = ["COMPONENTS", "TrimResult", "trim"]
 
 COMPONENTS = ("S", "F", "N", "T_y", "T_z", "W", "C", "T_omega")
+
+_ANGLE_KEYS = ("roll", "steer", "pitch", "sideslip", "rider_lean", "ground_steer",
+               "roll_into_turn", "alpha", "gamma")  # fmt: skip
+_UNITS = {"speed": "m/s", "longitudinal_acceleration": "m/s^2", "yaw_rate": "rad/s",
+          "radius": "m", "lateral_acceleration": "m/s^2", "steer_torque": "N m",
+          "acceleration_index": "N m s^2/m", "normal_trail": "m", "drag": "N"}  # fmt: skip
+
+
+#: Boundary names of the per-tyre quantities (the same as the simple steady model's).
+_TYRE_NAMES = {"alpha": "slip", "gamma": "camber", "N": "normal_load", "Fy": "lateral_force",
+               "Fx": "longitudinal_force", "Mz": "aligning_moment", "My": "rolling_moment",
+               "kappa": "slip_ratio", "v_long": "longitudinal_speed"}  # fmt: skip
+
+
+def _unit_of(key: str) -> str:
+    """The SI unit of a :meth:`TrimResult.scalars` key."""
+    base = key.split("_", 1)[1] if key.startswith(("rear_", "front_")) else key
+    if base in _ANGLE_KEYS:
+        return "rad"
+    if base.startswith(("radius", "contact_")) or base in ("normal_trail",):
+        return "m"
+    if base.startswith("speed"):
+        return "m/s"
+    if key.startswith("component_") or base in ("Mz", "My", "T", "torque"):
+        return "N m"
+    if base in ("N", "Fx", "Fy", "Fz", "drag"):
+        return "N"
+    if base == "v_long":
+        return "m/s"
+    return _UNITS.get(base, "1")
 Reference = Literal["rear-contact", "mass-centre"]
 
 
@@ -72,8 +104,18 @@ def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
 
 
+def _cross_z(w: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``_cross(w * Z, b)`` for a rotation ``w`` (...) about the vertical: (-w b_y, w b_x, 0)."""
+    out = np.zeros(np.broadcast_shapes((*np.shape(w), 3), b.shape))
+    np.multiply(w, b[..., 1], out=out[..., 0])
+    np.negative(out[..., 0], out=out[..., 0])
+    np.multiply(w, b[..., 0], out=out[..., 1])
+    return out
+
+
 def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    return np.einsum("...i,...i->...", a, b)
+    # component-wise: faster than einsum on (points x 3) stacks
+    return a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1] + a[..., 2] * b[..., 2]
 
 
 def _unit(a: np.ndarray) -> np.ndarray:
@@ -149,30 +191,6 @@ def _bodies(vehicle: CorneringVehicle) -> list[_Body]:
 
 # --------------------------------------------------------------------------------------------
 # configuration and kinematics
-
-
-@dataclasses.dataclass
-class _State:
-    """Everything the residual needs at one configuration (arrays over operating points)."""
-
-    roll: np.ndarray
-    steer: np.ndarray
-    pitch: np.ndarray
-    sideslip: np.ndarray
-    yaw_rate: np.ndarray
-    RB: np.ndarray
-    RH: np.ndarray
-    CR: np.ndarray
-    origin_b: np.ndarray
-    A_world: np.ndarray
-    s_world: np.ndarray
-    contact: dict[str, np.ndarray]
-    centre: dict[str, np.ndarray]
-    axis: dict[str, np.ndarray]
-    heading: dict[str, np.ndarray]
-    lateral: dict[str, np.ndarray]
-    camber: dict[str, np.ndarray]
-    radius: dict[str, np.ndarray]
 
 
 class _Model:
@@ -331,10 +349,10 @@ def _evaluate(model: _Model, layout: _Layout, z: np.ndarray, inp: _Inputs) -> di
     Omega = yaw_rate[..., None] * Z
 
     def velocity(X: np.ndarray) -> np.ndarray:
-        return v_ref + _cross(Omega, X - X_ref)
+        return v_ref + _cross_z(yaw_rate, X - X_ref)
 
     def acceleration(X: np.ndarray) -> np.ndarray:
-        return _cross(Omega, velocity(X)) + inp.ax[..., None] * t_ref
+        return _cross_z(yaw_rate, velocity(X)) + inp.ax[..., None] * t_ref
 
     gvec = -g * Z
     force = np.zeros_like(cfg["CR"])
@@ -347,7 +365,13 @@ def _evaluate(model: _Model, layout: _Layout, z: np.ndarray, inp: _Inputs) -> di
 
     spin_torque = {"rear": 0.0, "front": 0.0}
     for b, X, R in frames:
-        I_world = R @ b.inertia @ np.swapaxes(R, -1, -2)
+        Rt = np.swapaxes(R, -1, -2)
+
+        def inertia_times(v: np.ndarray, R: np.ndarray = R, Rt: np.ndarray = Rt,
+                          inertia: np.ndarray = b.inertia) -> np.ndarray:  # fmt: skip
+            # R I R^T v without forming the world inertia (symmetric I)
+            return _apply(R, _apply(Rt, v) @ inertia)
+
         omega = np.broadcast_to(Omega, X.shape).copy()
         if b.wheel:
             wheel = b.wheel
@@ -355,16 +379,16 @@ def _evaluate(model: _Model, layout: _Layout, z: np.ndarray, inp: _Inputs) -> di
             h_hat = cfg["heading"][wheel]
             r = P - C
             # spin relative to the frame so that the wheel rolls (no longitudinal slip)
-            num = _dot(velocity(C), h_hat) + _dot(_cross(Omega, r), h_hat)
+            num = _dot(velocity(C), h_hat) + _dot(_cross_z(yaw_rate, r), h_hat)
             den = _dot(_cross(a_hat, r), h_hat)
             spin = -num / den
             omega = omega + spin[..., None] * a_hat
-        H = _apply(I_world, omega)
-        gyro = -_cross(Omega, H)  # inertial torque on the body
+        H = inertia_times(omega)
+        gyro = -_cross_z(yaw_rate, H)  # inertial torque on the body
         if b.wheel:
             # quasi-steady a_x: the spin grows with the speed, spin_dot = spin a_x / V; the
             # torque that takes enters the pitch balance and the free wheel's spin balance
-            spin_up = -_apply(I_world, (spin * inp.ax / V)[..., None] * a_hat)
+            spin_up = -inertia_times((spin * inp.ax / V)[..., None] * a_hat)
             gyro = gyro + spin_up
             spin_torque[wheel] = _dot(spin_up, a_hat)
         weight = b.mass * gvec
@@ -477,10 +501,19 @@ def _initial_guess(model: _Model, layout: _Layout, inp: _Inputs) -> np.ndarray:
 
 def _newton(model: _Model, layout: _Layout, inp: _Inputs, z0: np.ndarray, tol: float,
             max_iter: int) -> tuple[np.ndarray, np.ndarray, int]:  # fmt: skip
-    """Damped Newton, vectorised over operating points, finite-difference Jacobian.
+    """Damped Newton, vectorised over operating points, forward-difference Jacobian.
 
-    Each iteration works on the points not yet converged only, so a few slow points do not
-    cost a full-grid evaluation per iteration."""
+    Each iteration works on the points not yet converged only (converged points are never
+    evaluated again), in as few stacked evaluations as possible, whatever the number of
+    points: the full step of every live point is evaluated together with the n forward
+    differences around it, which are the next iteration's Jacobian where the step is taken
+    (the common case: one evaluation per iteration); the points whose full step does not lower
+    the residual evaluate every backtracking length (1/2 ... 1/2^11) at once, each taking its
+    first that does, and their Jacobian is evaluated afresh at the next iteration. A point
+    stops when converged, when no backtracking length lowers its residual (stalled), or when its
+    residual has fallen by less than 10 % over the last :data:`_STALL_WINDOW` iterations while
+    still far from converged (stuck: the continuation takes over there). The iterates are the
+    same as those of the textbook loop (Jacobian at the current point, then the step)."""
     shape = z0.shape[:-1]
     n = z0.shape[-1]
     flat = inp.flat(shape)
@@ -490,44 +523,91 @@ def _newton(model: _Model, layout: _Layout, inp: _Inputs, z0: np.ndarray, tol: f
         if name.startswith(("N_", "Fy_")):
             scale[k] = model.mass * model.g
     h = 1e-7 * scale
+    eye_h = np.diag(h)
     with np.errstate(all="ignore"):
         r_all = _evaluate(model, layout, z, flat)["residual"]
     norm = np.max(np.abs(r_all), axis=-1)
     norm = np.where(np.isfinite(norm), norm, np.inf)
-    live = np.ones(norm.shape, bool)  # not converged and not stalled
+    live = np.ones(norm.shape, bool)  # not converged, not stalled, not stuck
+    jac = np.empty((norm.size, n, n))  # the Jacobian at z where has_jac
+    has_jac = np.zeros(norm.size, bool)
+    history = np.full((_STALL_WINDOW, norm.size), np.inf)  # the last iterations' residuals
+
+    def with_jacobian(points: np.ndarray, where: _Inputs,
+                      columns: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+        """Residuals at ``points`` (m, n) and, in the same stacked evaluation, the
+        forward-difference Jacobians at ``points[columns]`` (all by default)."""
+        m = points.shape[0]
+        q = np.arange(m) if columns is None else columns
+        stack = np.concatenate([points, (points[q][None] + eye_h[:, None, :]).reshape(-1, n)])
+        rr = _evaluate(model, layout, stack, where.take(np.concatenate([np.arange(m),
+                                                                        np.tile(q, n)])))  # fmt: skip
+        rr = rr["residual"]
+        r0, r_fd = rr[:m], rr[m:].reshape(n, q.size, n)
+        return r0, np.moveaxis((r_fd - r0[q][None]) / h[:, None, None], 0, -1)
+
     iterations = 0
     for iterations in range(1, max_iter + 1):  # noqa: B007
         live &= norm > tol
         idx = np.nonzero(live)[0]
         if idx.size == 0:
             break
-        sub, zs, r = flat.take(idx), z[idx], r_all[idx]
+        sub, zs, r, n_now = flat.take(idx), z[idx], r_all[idx], norm[idx]
         with np.errstate(all="ignore"):
-            # all n forward differences in one evaluation over (n x points)
-            z_fd = (zs[None, :, :] + np.diag(h)[:, None, :]).reshape(-1, n)
-            r_fd = _evaluate(model, layout, z_fd, sub.take(np.tile(np.arange(idx.size), n)))
-            r_fd = r_fd["residual"].reshape(n, idx.size, n)
-            J = np.moveaxis((r_fd - r[None]) / h[:, None, None], 0, -1)
+            need = np.nonzero(~has_jac[idx])[0]
+            if need.size:  # first iteration, or after backtracking
+                _, jac[idx[need]] = with_jacobian(zs[need], sub.take(need))
+                has_jac[idx[need]] = True
+            J = jac[idx]
             try:
                 step = np.linalg.solve(J, -r[..., None])[..., 0]
             except np.linalg.LinAlgError:  # a singular point somewhere: least squares, stacked
                 step = (np.linalg.pinv(J) @ -r[..., None])[..., 0]
-        step = np.where(np.isfinite(step), step, 0.0)
-        t = np.ones(idx.size)
-        n_now = norm[idx]
-        for _ in range(12):  # backtracking per point
-            trial = zs + t[:, None] * step
-            with np.errstate(all="ignore"):
-                r_trial = _evaluate(model, layout, trial, sub)["residual"]
+            step = np.where(np.isfinite(step), step, 0.0)
+            trial = zs + step
+            # the next Jacobian only where this step is not expected to converge (Newton's
+            # quadratic convergence takes a residual below _LAST_STEP to the tolerance)
+            far = np.nonzero(n_now > _LAST_STEP)[0]
+            r_trial, J_trial = with_jacobian(trial, sub, far)
             n_trial = np.max(np.abs(r_trial), axis=-1)
             ok = np.isfinite(n_trial) & (n_trial < n_now)
-            if np.all(ok):
-                break
-            t = np.where(ok, t, t / 2)
+            has_jac[idx] = False
+            got = far[ok[far]]
+            jac[idx[got]] = J_trial[ok[far]]
+            has_jac[idx[got]] = True
+            back = np.nonzero(~ok)[0]
+            if back.size:  # every backtracking length of those points in one evaluation
+                nb, nh = back.size, _HALVINGS.size
+                cand = zs[back][None] + _HALVINGS[:, None, None] * step[back][None]
+                r_c = _evaluate(model, layout, cand.reshape(-1, n),
+                                sub.take(np.tile(back, nh)))["residual"].reshape(nh, nb, n)  # fmt: skip
+                n_c = np.max(np.abs(r_c), axis=-1)
+                ok_c = np.isfinite(n_c) & (n_c < n_now[back][None])
+                found = ok_c.any(0)
+                first = np.argmax(ok_c, axis=0)[found]
+                sel = back[found]
+                trial[sel] = cand[first, found]
+                r_trial[sel] = r_c[first, found]
+                n_trial[sel] = n_c[first, found]
+                ok[sel] = True
+                has_jac[idx[sel]] = False  # the Jacobian was at the full step
         acc = idx[ok]
         z[acc], r_all[acc], norm[acc] = trial[ok], r_trial[ok], n_trial[ok]
         live[idx[~ok]] = False  # stalled
+        # stuck: < 10 % progress over the window while far from converged
+        stuck = (norm[idx] > 0.9 * history[0, idx]) & (norm[idx] > tol * 1e3)
+        live[idx[stuck]] = False
+        history[:-1, idx] = history[1:, idx]
+        history[-1, idx] = norm[idx]
     return z.reshape(z0.shape), norm.reshape(shape), iterations
+
+
+#: Backtracking lengths after the full step (the first that lowers the residual is taken).
+_HALVINGS = 0.5 ** np.arange(1, 12)
+#: Iterations over which a point far from converged must make progress to stay in the solve.
+_STALL_WINDOW = 4
+#: Residual below which the next Newton step is expected to converge.
+_LAST_STEP = 1e-6
 
 
 #: A solution beyond these is a spurious branch of the equations (a tyre law's forces are not
@@ -536,6 +616,7 @@ def _newton(model: _Model, layout: _Layout, inp: _Inputs, z0: np.ndarray, tol: f
 PLAUSIBLE_STEER = np.radians(60.0)
 PLAUSIBLE_SLIP = np.radians(25.0)
 CONTINUATION_STEPS = 6
+_CONTINUATION_TOL = 1e-6  # intermediate continuation steps
 
 
 def _spurious(out: dict[str, Any]) -> np.ndarray:
@@ -571,7 +652,9 @@ def _continue_where_needed(model: _Model, layout: _Layout, inp: _Inputs, z: np.n
         target = sub.target / f if inp.mode == "radius" else sub.target * f
         step_inp = dataclasses.replace(sub, target=target)
         z0 = _initial_guess(model, layout, step_inp) if zk is None else zk
-        zk, nk, _ = _newton(model, layout, step_inp, z0, tol, max_iter)
+        # the intermediate steps only start the next one: a looser tolerance there
+        step_tol = tol if k == CONTINUATION_STEPS else max(tol, _CONTINUATION_TOL)
+        zk, nk, _ = _newton(model, layout, step_inp, z0, step_tol, max_iter)
     better = (nk <= tol * 1e3) & ~_implausible(model, layout, zk, step_inp)
     z[idx[better]], norm[idx[better]] = zk[better], nk[better]
     return z.reshape(*shape, n), norm.reshape(shape)
@@ -582,7 +665,9 @@ class TrimResult:
     """A steady-cornering trim over operating points (arrays of one shape).
 
     Angles in rad, forces in N, moments in N m, lengths in m; ISO signs (module docstring).
-    ``status`` is "converged", "no equilibrium" or "beyond friction"; ``reason`` says why.
+    ``status`` is one of :data:`singletrack.results.STATUSES`: "ok"; "infeasible" (a wheel
+    lifts, only a solution beyond the tyre law's range, or beyond friction: the last keeps its
+    numbers); "not-converged"; "failed" (invalid input); ``reason`` says why.
     ``components`` maps each of :data:`COMPONENTS` to its moment about the steer axis;
     ``steer_torque = -sum(components)`` is the rider's torque.
     """
@@ -616,11 +701,60 @@ class TrimResult:
 
     @property
     def converged(self) -> np.ndarray:
-        return self.status == "converged"
+        """True where the equilibrium was found (status "ok", or "infeasible" beyond friction
+        with its numbers kept)."""
+        return np.isfinite(self.steer_torque)
+
+    @property
+    def ok(self) -> np.ndarray:
+        return self.status == "ok"
+
+    @property
+    def roll_into_turn(self) -> np.ndarray:
+        """Roll toward the centre of the turn, rad (turn-relative: ``-roll sign(a_y)``)."""
+        return -self.roll * np.sign(self.lateral_acceleration)
+
+    @property
+    def radius(self) -> np.ndarray:
+        """Path radius of the reference point, m (positive: a left turn)."""
+        return self.radius_rear_contact if self.reference == "rear-contact" \
+            else self.radius_mass_centre  # fmt: skip
+
+    def to_dict(self) -> dict[str, Any]:
+        """What ``--json`` prints: unit-named keys (angles in degrees, ISO signs), a scalar for
+        one point and nested lists otherwise, the decomposition under ``components_Nm``."""
+        from singletrack.results import jsonable, unit_key
+
+        out: dict[str, Any] = {"model": "trim", "vehicle": self.vehicle,
+                               "reference": self.reference, "status": jsonable(self.status),
+                               "reason": jsonable(self.reason)}  # fmt: skip
+        for key, value in self.scalars().items():
+            if key.startswith("component_"):
+                continue
+            unit = _unit_of(key)
+            wheel, _, base = key.partition("_")
+            if wheel in ("rear", "front") and base in _TYRE_NAMES:
+                key = f"{wheel}_{_TYRE_NAMES[base]}"
+            out[unit_key(key, unit)] = jsonable(value, unit)
+        out["components_Nm"] = {k: jsonable(v) for k, v in self.components.items()}
+        return out
+
+    def to_xarray(self) -> Any:
+        """The points as an :class:`xarray.Dataset` (SI units in attributes, ISO signs)."""
+        import xarray as xr
+
+        dims = tuple(f"point_{i}" for i in range(np.ndim(self.status)))
+        data = {k: (dims, np.asarray(v, float), {"units": _unit_of(k)})
+                for k, v in self.scalars().items()}  # fmt: skip
+        data["status"] = (dims, np.asarray(self.status, dtype=str))
+        data["reason"] = (dims, np.asarray(self.reason, dtype=str))
+        return xr.Dataset(data, attrs={"model": "trim", "vehicle": self.vehicle,
+                                       "reference": self.reference,
+                                       "signs": "ISO 8855 (x forward, y left, z up)"})  # fmt: skip
 
     @property
     def acceleration_index(self) -> np.ndarray:
-        """Seed 003's acceleration index T / a_y (N m s^2 / m)."""
+        """Acceleration index T / a_y (N m s^2 / m), Cossalter et al. (2010)."""
         with np.errstate(divide="ignore", invalid="ignore"):
             return self.steer_torque / self.lateral_acceleration
 
@@ -636,6 +770,7 @@ class TrimResult:
             "speed_mass_centre": self.speed_mass_centre,
             "lateral_acceleration": self.lateral_acceleration,
             "steer_torque": self.steer_torque, "acceleration_index": self.acceleration_index,
+            "roll_into_turn": self.roll_into_turn, "radius": self.radius,
             "normal_trail": self.normal_trail, "ground_steer": self.ground_steer,
             "drag": self.drag,
         }  # fmt: skip
@@ -666,7 +801,7 @@ def _lean_from_offset(vehicle: CorneringVehicle, offset: Any) -> np.ndarray:
 
 
 def trim(
-    vehicle: CorneringVehicle,
+    vehicle: Any,
     speed: Any,
     radius: Any = None,
     lateral_acceleration: Any = None,
@@ -683,7 +818,8 @@ def trim(
 
     Parameters
     ----------
-    vehicle : CorneringVehicle
+    vehicle : Vehicle, str or path
+        Anything :func:`~singletrack.vehicles.load_vehicle` accepts, with bodies.
     speed : array_like
         Speed V of the reference point, m/s (> 0).
     radius, lateral_acceleration, roll : array_like
@@ -707,11 +843,18 @@ def trim(
 
     Examples
     --------
-    >>> from singletrack.vehicles.cornering import load_cornering_vehicle
-    >>> r = trim(load_cornering_vehicle("benchmark"), 5.0, radius=20.0)
+    >>> r = trim("benchmark", 5.0, radius=20.0)
     >>> str(r.status), round(float(r.steer_torque), 4)
-    ('converged', -0.1058)
+    ('ok', -0.1058)
     """
+    from singletrack.vehicles.library import load_vehicle
+
+    vehicle = load_vehicle(vehicle).require_bodies("the trim")
+    for radius_key in ("rR", "rF"):
+        if not vehicle.bicycle[radius_key] > 0:
+            raise ParameterError(f"{vehicle.name}: {radius_key} = {vehicle.bicycle[radius_key]!r}: "
+                                 "the trim needs wheels of positive radius (a point-mass model "
+                                 "such as the two-mass-skate has none)")  # fmt: skip
     if rider_offset is not None:
         rider_lean = _lean_from_offset(vehicle, rider_offset)
     given = [x is not None for x in (radius, lateral_acceleration, roll)]
@@ -818,6 +961,13 @@ def _result(model: _Model, out: dict[str, Any], inp: _Inputs, norm: np.ndarray, 
     hR, hF = cfg["heading"]["rear"], cfg["heading"]["front"]
     ground_steer = np.arctan2(_cross(hR, hF)[..., 2], _dot(hR, hF))
     nanify = status == "no equilibrium"
+    # the one status vocabulary (singletrack.results.STATUSES)
+    public = np.full(V.shape, "ok", dtype=object)
+    public[status == "beyond friction"] = "infeasible"
+    public[nanify] = "infeasible"
+    public[nanify & failed] = "not-converged"
+    public[bad] = "failed"
+    status = public
 
     def clean(a: np.ndarray) -> np.ndarray:
         a = np.array(a, dtype=float, copy=True)
