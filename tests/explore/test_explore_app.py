@@ -65,11 +65,11 @@ def test_buttons_answer_events_sent_through_the_document(explorer):
 
 
 def test_unphysical_slider_value_is_a_message_and_reverts(explorer):
-    explorer.sliders["IByy"].value = 50.0
+    explorer.sliders["IBxz"].value = 10.0  # no longer a positive definite inertia
     explorer._apply_pending()
-    assert "IByy" in explorer.message.text and "kept the last valid vehicle" in explorer.message.text
-    assert explorer.sliders["IByy"].value == load_vehicle("benchmark")["IByy"]
-    assert explorer.design.bicycle == load_vehicle("benchmark")
+    assert "IBxz" in explorer.message.text and "kept the last valid vehicle" in explorer.message.text
+    assert explorer.sliders["IBxz"].value == load_vehicle("benchmark")["IBxz"]
+    assert explorer.design.bicycle == load_vehicle("benchmark").bicycle
 
 
 def test_a_vehicle_file_given_at_start(tmp_path):
@@ -92,7 +92,7 @@ def test_choosing_a_motorcycle_and_a_steady_kind_vehicle(explorer):
     assert explorer.speed_range.value == 60.0
     assert "upper body" in explorer.sliders["rider_height_m"].title
     explorer.select.value = "mtb-instrumented"
-    assert "steady-kind" in explorer.message.text
+    assert "static wheel loads only" in explorer.message.text
     assert explorer.design.kind == "cornering"  # the motorcycle stays
 
 

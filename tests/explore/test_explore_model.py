@@ -20,13 +20,13 @@ from singletrack import critical_speeds, load_vehicle
 from singletrack.balance.carriage import PendulumCarriage
 from singletrack.balance.controllability import balance_analysis
 from singletrack.cli import main as cli_main
-from singletrack.errors import DataFormatError, ParameterError, UnknownVehicleError
+from singletrack.errors import DataFormatError, ParameterError
 from singletrack.explore import model as m
 from singletrack.linear.validation import validation_model
 from singletrack.steady.trim import COMPONENTS, trim
 from singletrack.vehicles import read_toml, read_vehicle_file
-from singletrack.vehicles.cornering import read_cornering_toml
 from singletrack.vehicles.derived import derived_quantities
+from singletrack.vehicles.description import read_cornering_toml
 
 LIBRARY = Path(str(resources.files("singletrack.vehicles") / "library"))
 BAD = Path(__file__).resolve().parents[1] / "data" / "bad"
@@ -91,8 +91,8 @@ def test_head_angle_and_wheelbase_controls():
     assert float(derived_quantities(w.bicycle)["mT"]) == pytest.approx(94.0)
     with pytest.raises(ParameterError, match="head angle"):
         m.apply_control(d, "head_angle_deg", 180.0)
-    with pytest.raises(ParameterError, match="IByy"):
-        m.apply_control(d, "IByy", 100.0)  # breaks the rear frame's triangle inequality
+    with pytest.raises(ParameterError, match="IBxz"):
+        m.apply_control(d, "IBxz", 10.0)  # the rear frame's inertia is no longer positive definite
     with pytest.raises(ParameterError, match="unknown control"):
         m.apply_control(d, "rm -rf", 1.0)
 
@@ -154,20 +154,22 @@ def test_steady_view_says_why_it_cannot_trim_point_masses():
 
 def test_steady_kind_builtin_is_listed_with_a_reason():
     assert "mtb-instrumented" in m.vehicle_choices()
-    with pytest.raises(UnknownVehicleError, match="steady-kind"):
+    with pytest.raises(ParameterError, match="static wheel loads only"):
         m.load_design("mtb-instrumented")
-
-
-def _cli_error(path: Path, capsys) -> str:
-    capsys.readouterr()
-    assert cli_main(["show", str(path)]) == 2
-    return capsys.readouterr().err.removeprefix("singletrack: error: ").strip()
 
 
 @pytest.mark.parametrize("name", sorted(p.name for p in BAD.glob("*")))
 def test_upload_errors_are_the_cli_errors(name, capsys):
     path = BAD / name
-    expected = _cli_error(path, capsys).replace(str(path), name)
+    capsys.readouterr()
+    code = cli_main(["show", str(path)])
+    err = capsys.readouterr().err
+    if code == 0:  # a measurement inconsistency the CLI only warns about: the upload loads too
+        assert m.design_from_upload(name, path.read_bytes()).bicycle.values == read_vehicle_file(
+            path).values
+        return
+    assert code == 2
+    expected = err.removeprefix("singletrack: error: ").strip().replace(str(path), name)
     with pytest.raises((ParameterError, DataFormatError)) as info:
         m.design_from_upload(name, path.read_bytes())
     assert str(info.value) == expected

@@ -25,13 +25,8 @@ from typing import Any
 import numpy as np
 
 from singletrack.errors import DataFormatError, ParameterError, SingletrackError
-from singletrack.vehicles.cornering import (
-    CorneringVehicle,
-    cornering_catalogue,
-    is_cornering_file,
-    load_cornering_vehicle,
-)
 from singletrack.vehicles.derived import derived_quantities
+from singletrack.vehicles.description import CorneringVehicle, is_cornering_file
 from singletrack.vehicles.io import write_toml
 from singletrack.vehicles.library import load_vehicle
 from singletrack.vehicles.parameters import (
@@ -131,8 +126,8 @@ class Design:
 def vehicle_choices() -> dict[str, str]:
     """Every built-in vehicle (benchmark, cornering and steady kinds) with its description.
 
-    Steady-kind vehicles (geometry and static loads only) are listed too: choosing one shows the
-    library's one-line reason why the explorer cannot treat it.
+    Vehicles known by their geometry and static loads only are listed too: choosing one shows
+    the library's one-line reason why the explorer cannot treat them.
     """
     from singletrack.vehicles.library import builtin_vehicles
 
@@ -150,14 +145,22 @@ def load_design(name_or_path: str | Path) -> Design:
     >>> load_design("benchmark").kind, load_design("sharp-limebeer-tourer").kind
     ('benchmark', 'cornering')
     """
+    from importlib import resources
+
+    from singletrack.vehicles.library import builtin_vehicles
+
     key = str(name_or_path)
-    catalogue = cornering_catalogue()
-    if key in catalogue or is_cornering_file(key):
-        path = catalogue.get(key, Path(key))
-        vehicle = load_cornering_vehicle(key)
-        doc = tomllib.loads(Path(path).read_text(encoding="utf-8"))
-        return Design(vehicle.bicycle, vehicle, doc)
-    return Design(load_vehicle(key))
+    vehicle = load_vehicle(key).require_bodies("the explorer (stability, balance and the trim)")
+    if key in builtin_vehicles("cornering"):
+        path = Path(str(resources.files("singletrack.vehicles") / "library" / f"{key}.toml"))
+    elif is_cornering_file(key):
+        path = Path(key)
+    else:
+        assert vehicle.bicycle is not None
+        return Design(vehicle.bicycle)
+    doc = tomllib.loads(path.read_text(encoding="utf-8"))
+    assert vehicle.bicycle is not None
+    return Design(vehicle.bicycle, vehicle, doc)
 
 
 def _safe_filename(filename: str) -> str:
@@ -520,7 +523,7 @@ class SteadyView:
     ``steer_torque_Nm`` (ISO: positive steers left; left turns). ``components``: the
     decomposition at ``decomposition_speed_mps`` (moments on the front assembly about the steer
     axis, N m; the rider's torque is minus their sum). ``failed``: (speed, a_y, reason) of the
-    points without an equilibrium, drawn as gaps.
+    points whose status is not "ok" (no equilibrium: a gap; beyond friction: drawn, listed).
     """
 
     curves: list[dict[str, Any]]
@@ -570,7 +573,7 @@ def steady_view(design: Design, speeds_mps: tuple[float, ...], max_lateral_mps2:
     k = speeds.size // 2
     components = {"lateral_acceleration_mps2": a, "total_Nm": r.steer_torque[k]}
     components.update({f"{c}_Nm": r.components[c][k] for c in COMPONENTS})
-    bad = r.status != "converged"
+    bad = np.asarray(r.status != "ok", bool)  # failed, infeasible or not converged
     failed = [(float(V[i, j]), float(A[i, j]), str(r.reason[i, j] or r.status[i, j]))
               for i, j in zip(*np.nonzero(bad), strict=True)]  # fmt: skip
     return SteadyView(curves, components, float(speeds[k]), failed)
