@@ -65,13 +65,11 @@ def test_buttons_answer_events_sent_through_the_document(explorer):
 
 
 def test_unphysical_slider_value_is_a_message_and_reverts(explorer):
-    # IBxz = 6 kg m^2 with IBxx = 9.2 and IBzz = 2.8: the inertia is not positive definite
-    # (9.2 * 2.8 < 6^2), a fatal check (a triangle-inequality break would only warn)
-    explorer.sliders["IBxz"].value = 6.0
+    explorer.sliders["IBxz"].value = 10.0  # no longer a positive definite inertia
     explorer._apply_pending()
     assert "IBxz" in explorer.message.text and "kept the last valid vehicle" in explorer.message.text
     assert explorer.sliders["IBxz"].value == load_vehicle("benchmark")["IBxz"]
-    assert explorer.design.bicycle == load_vehicle("benchmark").benchmark()
+    assert explorer.design.bicycle == load_vehicle("benchmark").bicycle
 
 
 def test_a_vehicle_file_given_at_start(tmp_path):

@@ -94,7 +94,7 @@ def register(app: typer.Typer) -> None:
         import numpy as np
 
         from singletrack.steady.trim import COMPONENTS, trim
-        from singletrack.vehicles.cornering import load_cornering_vehicle
+        from singletrack.vehicles import load_cornering_vehicle
 
         check(speed, "--speed", minimum=0.0, maximum=SPEED_MAX, exclusive_minimum=True,
               unit="m/s")  # fmt: skip
@@ -192,7 +192,7 @@ def register(app: typer.Typer) -> None:
         from rich.progress import Progress
 
         from singletrack.steady.maps import trim_map, write_map
-        from singletrack.vehicles.cornering import load_cornering_vehicle
+        from singletrack.vehicles import load_cornering_vehicle
 
         V = parse_range(speeds, "--speeds", minimum=0.0, maximum=SPEED_MAX,
                         exclusive_minimum=True, unit="m/s")  # fmt: skip
