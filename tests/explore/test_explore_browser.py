@@ -192,7 +192,7 @@ def test_trail_slider_moves_the_weave_speed(browser, tmp_path, capsys, record_pr
         write_toml(bike.replace(c=trail), path)
         code, out, err = _cli(["critical-speeds", str(path), "--json"], capsys)
         assert code == 0, err
-        expected = json.loads(out)["weave_speeds"]
+        expected = json.loads(out)["weave_speeds_mps"]
         plotted = sorted(x for x in _data(browser, "weave_speeds", "speed_mps") if x > 0)
         assert plotted == pytest.approx(expected, rel=1e-9), (trail, plotted, expected)
     assert plotted[0] != pytest.approx(max(before), rel=1e-3)  # it did move

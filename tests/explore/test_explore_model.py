@@ -158,7 +158,7 @@ def test_steady_kind_builtin_is_listed_with_a_reason():
         m.load_design("mtb-instrumented")
 
 
-@pytest.mark.parametrize("name", sorted(p.name for p in BAD.glob("*")))
+@pytest.mark.parametrize("name", sorted(p.name for p in BAD.glob("*") if p.is_file()))
 def test_upload_errors_are_the_cli_errors(name, capsys):
     path = BAD / name
     capsys.readouterr()

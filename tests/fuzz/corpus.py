@@ -99,6 +99,7 @@ def benchmark_txt() -> dict[str, tuple[bytes, str]]:
 def cornering_toml() -> dict[str, tuple[bytes, str]]:
     import tomli_w
     import tomllib
+
     from singletrack.vehicles.library import cornering_catalogue
 
     base_path = cornering_catalogue()["sharp-limebeer-tourer"]

@@ -195,7 +195,7 @@ def test_trim_no_equilibrium_exit_1_on_stderr():
     assert_policy(code, out, err, 1)
     assert "no result" in err
     payload = json.loads(out)
-    assert payload["status"] == "no equilibrium" and payload["reason"]
+    assert payload["status"] in ("not-converged", "failed") and payload["reason"]
 
 
 def test_eig_json_streamed_is_valid():

@@ -59,9 +59,8 @@ def test_units_in_every_csv_the_cli_writes(tmp_path):
     # angles in degrees where the names say so: the map's roll at a_y = 1 m/s^2, 4 m/s
     frame = pd.read_csv(m)
     row = frame[(frame.speed_mps == 4) & (frame.lateral_acceleration_mps2 == 1)].iloc[0]
-    from singletrack.vehicles import load_cornering_vehicle
-
     from singletrack.steady.trim import trim
+    from singletrack.vehicles import load_cornering_vehicle
 
     api = trim(load_cornering_vehicle("benchmark"), 4.0, lateral_acceleration=1.0)
     import math

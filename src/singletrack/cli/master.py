@@ -79,7 +79,7 @@ def register(app: typer.Typer) -> None:
             from singletrack.report.figures.master import master_figure
 
             save_figure(master_figure(ds, f"{v.name}: master curves"), plot)
-        failed_mask = ds.status.values != "converged"
+        failed_mask = ~np.isin(ds.status.values, ("ok", "infeasible"))
         failed = int(failed_mask.sum())
         if as_json:
             def deg(name: str) -> list:

@@ -136,7 +136,7 @@ def register(app: typer.Typer) -> None:
         values = {k: float(np.asarray(x)) for k, x in result.scalars().items()}
         status = str(result.status)
         # no equilibrium: reported on stderr, exit 1 (beyond friction keeps its numbers: exit 0)
-        failed = status == "no equilibrium"
+        failed = status not in ("ok", "infeasible")  # infeasible (beyond friction) keeps its numbers
         if as_json:
             payload = {"vehicle": v.name, "status": status, "reason": str(result.reason),
                        "reference": reference, **_with_units(values),
@@ -145,7 +145,7 @@ def register(app: typer.Typer) -> None:
         elif not failed:
             from rich.table import Table
 
-            if status != "converged":
+            if status != "ok":
                 err_console.print(f"singletrack: warning: {status}: {result.reason}")
             table = Table("quantity", "value", title=f"trim of {v.name} ({status})")
             for key, unit, f in (("roll", "deg", math.degrees), ("steer", "deg", math.degrees),
@@ -235,7 +235,7 @@ def register(app: typer.Typer) -> None:
                                     tmp / f"component_{k}.svg")  # fmt: skip
                     save_figure(contour_figure(ds, "normal_trail"), tmp / "normal_trail.svg")
                 bar.advance(task)
-        failed_mask = ds.status.values == 1  # no equilibrium (beyond friction keeps numbers)
+        failed_mask = ds.status.values >= 2  # not-converged or failed (infeasible keeps numbers)
         failed = int(failed_mask.sum())
         if as_json:
             emit_json({"vehicle": v.name, "speeds_mps": V.tolist(),
