@@ -23,6 +23,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "singletrack.cli.trim",
     "singletrack.cli.master",
     "singletrack.cli.trials",
+    "singletrack.cli.reproduce",
     "singletrack.cli.report",
 )
 
