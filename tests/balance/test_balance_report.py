@@ -1,4 +1,5 @@
-"""The seed 001 report section holds what issue 3 asks for, with the API's numbers."""
+"""The report section of Coller (2025) holds the quotes, S7 Table 1 and the figures, with the
+API's numbers."""
 
 import pytest
 
@@ -19,7 +20,7 @@ def _tables(section):
 
 
 def _captions(section):
-    return " ".join(it.caption for it in section.items if it.kind == "figure")
+    return " ".join(f"{it.caption} {it.reproduces}" for it in section.items if it.kind == "figure")
 
 
 def test_quotes_table_is_the_api(section):
@@ -44,7 +45,8 @@ def test_table1_rows_in_the_report(section):
 
 def test_figures_and_crossover_in_the_report(section):
     caps = _captions(section)
-    for needed in ("Fig 7", "Figs 8-10", "Uprighting", "Closed-loop rides", "robustness"):
+    for needed in ("Fig 7", "Figs 8-10", "Fig 15", "Fig 17", "Uprighting", "Closed-loop rides",
+                   "robustness"):
         assert needed in caps, needed
     assert f"{PAPER_RSB1.crossover_speed:.3f}" in caps
     ctrb = next(t for t in _tables(section) if "Controllability" in t.caption)

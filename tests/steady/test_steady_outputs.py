@@ -206,8 +206,8 @@ def test_cli_steady_bad_vehicle_files(run_cli, tmp_path):
 
 def test_report_section_matches_api_and_cli(run_cli):
     """The worked operating point of the report table, steady_turn() and `singletrack steady
-    --json` agree (the table shows 10 significant digits)."""
-    assert dict(SECTION_BUILDERS)["steady turning (seed 000)"].__name__ == "_steady"
+    --json` agree (the table shows 6 significant digits)."""
+    assert dict(SECTION_BUILDERS)["steady turning, simple model"].__name__ == "_steady"
     section = steady_section()
     figures = [i for i in section.items if isinstance(i, Figure)]
     assert len(figures) == 2 and all("subject-" in f.caption for f in figures)
@@ -244,7 +244,7 @@ def test_report_section_matches_api_and_cli(run_cli):
         for (key, _, factor, _), cell in zip(WORKED_COLUMNS, row[1:], strict=False):
             value = float(getattr(api, key))
             assert cli[key] == value, (tyre, key)
-            assert float(cell) == pytest.approx(value * factor, rel=1e-9, abs=1e-12), (tyre, key)
+            assert float(cell) == pytest.approx(value * factor, rel=6e-6, abs=1e-12), (tyre, key)
         assert row[-1] == "ok"
 
 

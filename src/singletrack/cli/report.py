@@ -1,38 +1,73 @@
-"""CLI verb ``report``: the HTML report."""
+"""CLI verb ``report``: the HTML report, or one of its figures alone."""
 
 from __future__ import annotations
 
+import time
 from pathlib import Path
 from typing import Annotated
 
 import typer
 from rich.console import Console
 
+from singletrack.errors import ParameterError
+
 __all__ = ["register"]
+
+
+def _check_out_dir(out: Path) -> None:
+    if out.exists() and not out.is_dir():
+        raise ParameterError(f"--out {out}: is a file: expected a directory")
+    parent = next((p for p in (out, *out.parents) if p.exists()), Path("."))
+    if not parent.is_dir():
+        raise ParameterError(f"--out {out}: {parent} is not a directory")
 
 
 def register(app: typer.Typer) -> None:
     @app.command()
     def report(
-        out: Annotated[Path, typer.Option(help="output directory for index.html")] = Path("report"),
+        out: Annotated[Path, typer.Option(help="output directory (index.html, or NAME.svg with "
+                                               "--figure)")] = Path("report"),
+        figure: Annotated[str | None, typer.Option(
+            help="regenerate one figure alone as OUT/NAME.svg (names: --list-figures)")] = None,
+        list_figures: Annotated[bool, typer.Option(
+            "--list-figures", help="print the names of the figures and exit")] = False,
+        jobs: Annotated[int | None, typer.Option(
+            min=1, help="worker processes for the sections (default: one per core)")] = None,
     ) -> None:
-        """Write the HTML report (every section, figures embedded) to OUT/index.html."""
-        from rich.progress import Progress
+        """Write the HTML report (every section, figures embedded) to OUT/index.html, showing
+        progress per section on stderr; or one figure alone with --figure."""
+        from singletrack.report.build import SECTION_BUILDERS, build_figure, build_report, figure_names
 
-        from singletrack.report.build import SECTION_BUILDERS, build_report
+        err = Console(stderr=True)
+        if list_figures:
+            for name in figure_names():
+                typer.echo(name)
+            return
+        _check_out_dir(out)
+        if figure is not None:
+            if figure not in figure_names():
+                raise ParameterError(f"--figure {figure!r}: expected one of "
+                                     f"{', '.join(figure_names())}")  # fmt: skip
+            fig = build_figure(figure)
+            out.mkdir(parents=True, exist_ok=True)
+            path = out / f"{figure}.svg"
+            tmp = path.with_name(f".{path.name}.tmp")
+            tmp.write_text(fig.svg, encoding="utf-8")
+            tmp.replace(path)
+            err.print(f"wrote {path}")
+            return
 
-        with Progress(console=Console(stderr=True)) as bar:
-            task = bar.add_task("report", total=len(SECTION_BUILDERS))
-            started: list[str] = []
+        from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
-            def progress(title: str) -> None:
-                if started:
-                    bar.advance(task)
-                started.append(title)
-                bar.update(task, description=f"section: {title}")
+        t0 = time.perf_counter()
+        columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
+                   TimeElapsedColumn())  # fmt: skip
+        with Progress(*columns, console=err) as bar:
+            task = bar.add_task("report sections", total=len(SECTION_BUILDERS))
 
-            path = build_report(out, progress)
-            bar.advance(task)
-        Console(stderr=True).print(f"wrote {path}")
+            def progress(title: str, seconds: float) -> None:
+                bar.console.print(f"  section done: {title} ({seconds:.1f} s)")
+                bar.advance(task)
 
-
+            path = build_report(out, progress, jobs)
+        err.print(f"wrote {path} in {time.perf_counter() - t0:.1f} s")

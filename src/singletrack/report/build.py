@@ -1,14 +1,38 @@
-"""Assemble the report from each package's section."""
+"""Assemble the report from each capability's section.
+
+``SECTION_BUILDERS`` is a plain list of ``(title, builder)``: a capability adds its section by
+appending a module-level function (so that it can run in a worker process) that returns a
+:class:`~singletrack.report.document.Section` or a list of them. Sections are built in parallel
+worker processes, one per core, and assembled in list order.
+
+Figures that can be regenerated alone are listed per module in ``FIGURE_MODULES``: each such
+module has a ``FIGURES`` dict, figure name -> function returning a
+:class:`~singletrack.report.document.Figure` (``singletrack report --figure NAME``).
+"""
 
 from __future__ import annotations
 
+import importlib
 import os
-from collections.abc import Callable
+import pickle
+import time
+from collections.abc import Callable, Sequence
 from pathlib import Path
+from typing import Any
 
-from singletrack.report.document import Section, write_report
+from singletrack.errors import ParameterError
+from singletrack.report.document import Figure, Section, write_report
 
-__all__ = ["SECTION_BUILDERS", "build_report"]
+__all__ = ["FIGURE_MODULES", "SECTION_BUILDERS", "build_figure", "build_report", "build_sections",
+           "figure_names"]  # fmt: skip
+
+Built = Section | Sequence[Section]
+
+
+def _reproduction() -> list[Section]:
+    from singletrack.report.sections.reproduction import reproduction_sections
+
+    return reproduction_sections()
 
 
 def _linear() -> Section:
@@ -35,6 +59,12 @@ def _trim() -> Section:
     return trim_section()
 
 
+def _trim_longitudinal() -> Section:
+    from singletrack.report.sections.trim import longitudinal_section
+
+    return longitudinal_section()
+
+
 def _master() -> Section:
     from singletrack.report.sections.master import master_section
 
@@ -48,25 +78,104 @@ def _trials() -> Section:
 
 
 #: (title, builder) in report order; later capabilities append theirs here.
-SECTION_BUILDERS: list[tuple[str, Callable[[], Section]]] = [
-    ("linear model", _linear),
-    ("balance (seed 001)", _balance),
-    ("steady turning (seed 000)", _steady),
-    ("trials (seed 000)", _trials),
-    ("cornering trim (seed 003)", _trim),
-    ("master curves (seed 004)", _master),
+SECTION_BUILDERS: list[tuple[str, Callable[[], Built]]] = [
+    ("reproduction of published numbers", _reproduction),
+    ("linear benchmark model", _linear),
+    ("balance of rear-steered bicycles", _balance),
+    ("steady turning, simple model", _steady),
+    ("instrumented-bicycle trials", _trials),
+    ("cornering trim and torque decomposition", _trim),
+    ("cornering trim: braking, accelerating, acceleration index", _trim_longitudinal),
+    ("master steering curves", _master),
+]
+
+#: Modules with a ``FIGURES`` dict (name -> builder) for ``singletrack report --figure``.
+FIGURE_MODULES: list[str] = [
+    "singletrack.report.sections.linear",
+    "singletrack.report.sections.balance",
+    "singletrack.report.sections.steady",
+    "singletrack.report.sections.trials",
+    "singletrack.report.sections.trim",
+    "singletrack.report.sections.master",
 ]
 
 
-def build_report(
-    out_dir: str | os.PathLike[str], progress: Callable[[str], None] | None = None
-) -> Path:
+def _figures() -> dict[str, Callable[[], Figure]]:
+    out: dict[str, Callable[[], Figure]] = {}
+    for module in FIGURE_MODULES:
+        out.update(getattr(importlib.import_module(module), "FIGURES", {}))
+    return out
+
+
+def figure_names() -> list[str]:
+    """Names of the figures that ``singletrack report --figure NAME`` regenerates alone."""
+    return list(_figures())
+
+
+def build_figure(name: str) -> Figure:
+    """Build one report figure alone (computing only what it needs)."""
+    figures = _figures()
+    if name not in figures:
+        raise ParameterError(f"--figure {name!r}: expected one of {', '.join(figures)}")
+    return figures[name]()
+
+
+def _timed(builder: Callable[[], Built]) -> tuple[list[Section], float]:
+    t0 = time.perf_counter()
+    built = builder()
+    sections = [built] if isinstance(built, Section) else list(built)
+    return sections, time.perf_counter() - t0
+
+
+def _picklable(obj: Any) -> bool:
+    try:
+        pickle.dumps(obj)
+    except (pickle.PicklingError, AttributeError, TypeError):
+        return False
+    return True
+
+
+def build_sections(progress: Callable[[str, float], None] | None = None,
+                   jobs: int | None = None) -> list[Section]:  # fmt: skip
+    """Every section of ``SECTION_BUILDERS``, in list order. ``jobs`` worker processes (default:
+    one per core); ``progress(title, seconds)`` is called as each section is done."""
+    builders = list(SECTION_BUILDERS)
+    jobs = min(len(builders), jobs or os.cpu_count() or 1)
+    done: dict[int, list[Section]] = {}
+
+    def finished(k: int, sections: list[Section], seconds: float) -> None:
+        done[k] = sections
+        if progress:
+            progress(builders[k][0], seconds)
+
+    local = [k for k, (_, b) in enumerate(builders) if jobs <= 1 or not _picklable(b)]
+    remote = [k for k in range(len(builders)) if k not in local]
+    if remote:
+        import multiprocessing
+        from concurrent.futures import ProcessPoolExecutor, as_completed
+
+        context = multiprocessing.get_context("spawn")  # no fork of a threaded parent
+        with ProcessPoolExecutor(jobs, mp_context=context) as pool:
+            futures = {pool.submit(_timed, builders[k][1]): k for k in remote}
+            for k in local:
+                finished(k, *_timed(builders[k][1]))
+            for future in as_completed(futures):
+                finished(futures[future], *future.result())
+    else:
+        for k in local:
+            finished(k, *_timed(builders[k][1]))
+    return [s for k in range(len(builders)) for s in done[k]]
+
+
+def build_report(out_dir: str | os.PathLike[str],
+                 progress: Callable[[str, float], None] | None = None,
+                 jobs: int | None = None) -> Path:  # fmt: skip
     """Build every section and write ``out_dir/index.html``; returns its path."""
     from singletrack import __version__
 
-    sections = []
-    for title, builder in SECTION_BUILDERS:
-        if progress:
-            progress(title)
-        sections.append(builder())
+    sections = build_sections(progress, jobs)
+    anchors = [s.anchor for s in sections]
+    duplicated = sorted({a for a in anchors if anchors.count(a) > 1})
+    if duplicated:
+        raise ParameterError(f"report sections: anchors {duplicated} used twice: expected unique")
     return write_report(sections, out_dir, "singletrack report", {"singletrack": __version__})

@@ -468,7 +468,7 @@ def steady_turn_forward(
             bad,
             np.degrees(delta),
             "steer {:.4g} deg: beyond the small-angle range "
-            f"+-{math.degrees(max_steer):g} deg (seed 000 assumes delta < 10 deg)",
+            f"+-{math.degrees(max_steer):g} deg (Cain & Perkins (2012) assume delta < 10 deg)",
         ),
     )
     return _result(
@@ -624,7 +624,7 @@ def _from_roll(
             bad,
             np.degrees(delta),
             "steer {:.4g} deg: beyond the small-angle range "
-            f"+-{math.degrees(max_steer):g} deg (seed 000 assumes delta < 10 deg)",
+            f"+-{math.degrees(max_steer):g} deg (Cain & Perkins (2012) assume delta < 10 deg)",
         ),
     )
     with np.errstate(divide="ignore"):

@@ -25,7 +25,7 @@ def eigenvalue_figure(
     range(s) shaded."""
     v = np.asarray(sweep.speeds)
     ev = sweep.eigenvalues
-    fig, ax = plt.subplots(figsize=(7, 4.2))
+    fig, ax = plt.subplots(figsize=(7, 4.2), layout="constrained")
     for k, (name, colour) in _MODE_STYLE.items():
         ax.plot(v, ev[..., k].real, "-", color=colour, lw=1.6, label=name if k != 1 else None)
     for k, (name, colour) in _MODE_STYLE.items():

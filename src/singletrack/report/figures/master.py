@@ -1,4 +1,4 @@
-"""Seed 004 Figs 7-8: steering torque and steer angle on several radii, raw and collapsed."""
+"""Karanam & Chatterjee (2011) Figs 7-8: steering torque and steer angle on several radii, raw and collapsed."""
 
 from __future__ import annotations
 
@@ -16,7 +16,7 @@ __all__ = ["master_figure"]
 
 def master_figure(ds: xr.Dataset, title: str = "") -> Any:
     """Two rows (torque, steer in deg) x three panels: against speed, against V^2/R, shifted."""
-    fig, axes = plt.subplots(2, 3, figsize=(13, 7), sharey="row")
+    fig, axes = plt.subplots(2, 3, figsize=(13, 7), sharey="row", layout="constrained")
     a = ds.lateral_acceleration.values
     rows = (("steer_torque", "torque_shifted", 1.0, "T (N m)", "T - f1(0)/R (N m)"),
             ("steer", "steer_shifted", 180 / np.pi, "steer (deg)",

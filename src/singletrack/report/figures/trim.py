@@ -1,4 +1,5 @@
-"""Contour plots of trim maps, like seed 003's Figs 5-16. Figures only read datasets."""
+"""Contour plots of trim maps, like Cossalter et al.'s (2010) Figs 5-16. Figures only read
+datasets."""
 
 from __future__ import annotations
 
@@ -17,10 +18,11 @@ __all__ = ["acceleration_index_figure", "contour_figure"]
 
 def contour_figure(ds: xr.Dataset, variable: str, component: str | None = None,
                    title: str = "", scale: float = 1.0, unit: str = "") -> Any:  # fmt: skip
-    """Filled contours of ``variable`` over speed (x) and lateral acceleration (y)."""
+    """Filled contours of ``variable`` over speed (x) and lateral acceleration (y), with every
+    other contour line labelled at a readable size."""
     da = ds[variable] if component is None else ds[variable].sel(component=component)
     values = np.where(ds.status.values == 0, da.values, np.nan) * scale
-    fig, ax = plt.subplots(figsize=(5.6, 4))
+    fig, ax = plt.subplots(figsize=(6.2, 4.4), layout="constrained")
     lo, hi = np.nanmin(values), np.nanmax(values)
     # white at zero when the map changes sign, so aligning and misaligning read at a glance
     norm = TwoSlopeNorm(0.0, lo, hi) if lo < 0 < hi else None
@@ -28,7 +30,7 @@ def contour_figure(ds: xr.Dataset, variable: str, component: str | None = None,
                      cmap="RdBu_r", norm=norm)  # fmt: skip
     lines = ax.contour(ds.speed.values, ds.lateral_acceleration.values, values.T, levels=14,
                        colors="k", linewidths=0.4)  # fmt: skip
-    ax.clabel(lines, fontsize=6, fmt="%.3g")
+    ax.clabel(lines, lines.levels[::2], fontsize=8, fmt="%.3g", inline_spacing=3)
     fig.colorbar(cs, ax=ax, label=unit or da.attrs.get("units", ""))
     ax.set_xlabel("speed (m/s)")
     ax.set_ylabel("lateral acceleration (m/s^2)")
@@ -37,8 +39,8 @@ def contour_figure(ds: xr.Dataset, variable: str, component: str | None = None,
 
 
 def acceleration_index_figure(ds: xr.Dataset, title: str = "") -> Any:
-    """Seed 003 Fig 3: T / a_y against speed, one curve per radius."""
-    fig, ax = plt.subplots(figsize=(6, 4))
+    """Cossalter et al. (2010) Fig 3: T / a_y against speed, one curve per radius."""
+    fig, ax = plt.subplots(figsize=(6, 4), layout="constrained")
     for r in ds.radius.values:
         sub = ds.sel(radius=r)
         ok = sub.status.values == 0

@@ -1,4 +1,5 @@
-"""The report section of seed 000's simple steady-turn model (sections 2.4-2.5, Figs 13-14)."""
+"""The report section of Cain & Perkins' (2012) simple steady-turn model (sections 2.4-2.5,
+Figs 13-14)."""
 
 from __future__ import annotations
 
@@ -15,6 +16,7 @@ from singletrack.tyres.named import TYRE_MODEL_NAMES
 from singletrack.vehicles.steady_vehicle import load_steady_vehicle
 
 __all__ = [
+    "FIGURES",
     "SEED_RADII",
     "WORKED_POINT",
     "independent_checks",
@@ -23,7 +25,7 @@ __all__ = [
 ]
 
 VEHICLE = "mtb-instrumented"
-#: The six course radii of seed 000 section 2.2, m.
+#: The six course radii of Cain & Perkins (2012) section 2.2, m.
 SEED_RADII = (9.14, 12.19, 18.29, 22.86, 27.43, 30.48)
 #: The worked operating point of the report table (and the API/CLI/report consistency test).
 WORKED_POINT: dict[str, Any] = {
@@ -49,11 +51,11 @@ WORKED_COLUMNS: tuple[tuple[str, str, float, str], ...] = (
 
 
 def _fmt(x: float) -> str:
-    return f"{x:.10g}"
+    return f"{x:.6g}"
 
 
 def worked_point_rows() -> list[list[str]]:
-    """One row per tyre set: the worked operating point's quantities (10 significant digits)."""
+    """One row per tyre set: the worked operating point's quantities (6 significant digits)."""
     p = WORKED_POINT
     rows = []
     for tyre in TYRE_MODEL_NAMES:
@@ -115,7 +117,7 @@ def independent_checks() -> dict[str, float]:
     out["mirror symmetry, max |T(x) + T(-x)| (N m)"] = _max_abs(
         (mirror.steer_torque + fwd.steer_torque)[ok]
     )
-    # slip ranges at the seed's conditions (lateral acceleration up to 0.5 g)
+    # slip ranges at the paper's conditions (lateral acceleration up to 0.5 g)
     R = np.array(SEED_RADII)[:, None, None]
     us = np.linspace(1.5, 9.0, 76)[None, :, None]
     lean = np.radians([-2.9, -1.6, -0.5, 0.0, 0.8, 2.0, 2.7])[None, None, :]
@@ -142,39 +144,47 @@ def independent_checks() -> dict[str, float]:
     return out
 
 
+def ratios_fig(case: str) -> Figure:
+    """The handling ratios of one subject (Cain & Perkins 2012, Figs 13-14)."""
+    sv = load_steady_vehicle(VEHICLE)
+    speeds = np.linspace(2.0, 8.0, 61)
+    fzf, fzr = sv.loads(case)
+    ds = handling_ratios(sv, speeds, FIG13_RADIUS, FIG13_RIDER_LEAN, list(TYRE_MODEL_NAMES), case)
+    who = case.replace("-", " ")
+    return Figure(
+        figure_svg(ratios_figure(ds, f"{VEHICLE}, {who} (F_zf {fzf:g} N, F_zr {fzr:g} N)")),
+        f"Model curves for {case}: steering torque (left) and steer angle (right) per lateral "
+        "acceleration against speed at R = 12 m, for phi_y = -3 (blue), 0 (black) and +3 deg "
+        "(red) with the idealised (solid), Roland (dashed) and Sharp (dotted) tyres. The steer "
+        "curves of the three leans lie within 5 % of each other, as the paper says.",
+        f"steady-ratios-{case}", "Cain & Perkins (2012) Figs 13 (left) and 14 (right)")
+
+
+#: Figures that ``singletrack report --figure NAME`` regenerates alone.
+FIGURES = {f"steady-ratios-{case}": (lambda case=case: ratios_fig(case))
+           for case in ("subject-1", "subject-2")}  # fmt: skip
+
+
 def steady_section() -> Section:
-    """Seed 000's model curves (Figs 13-14) for both subjects and the three tyre sets, a worked
-    operating point and the independent checks."""
+    """Cain & Perkins' (2012) model curves (Figs 13-14) for both subjects and the three tyre
+    sets, a worked operating point and the independent checks."""
     sv = load_steady_vehicle(VEHICLE)
     items: list[Any] = [
         Text(
-            "<p>Seed 000's steady-turn model (Eqs 6-17): only the geometry (wheelbase "
-            f"{sv.wheelbase} m, head angle {math.degrees(sv.head_angle):.4g}&deg;, trail "
-            f"{sv.trail * 1000:.4g} mm, mechanical trail {sv.mechanical_trail * 1000:.4g} mm) "
-            "and the static wheel loads of Table 2 enter. Signs are turn-relative: positive "
-            "toward the turn centre; &phi;<sub>y</sub> &gt; 0 when the rider leans out of the "
-            "turn. A negative T/a<sub>n</sub> is a counter-steering torque. The curves are the "
-            "prediction mode at R = 12 m for &phi;<sub>y</sub> = -3, 0, +3&deg; (Fig. 13's "
-            "example) with the idealised, Roland and Sharp tyres of Table 1. Departures from "
-            "the printed equations are listed in docs/reproduction-notes.md (Seed 000).</p>"
-        )
+            "<p>The steady-turn model of Cain &amp; Perkins (2012) (Eqs 6-17): only the geometry "
+            f"(wheelbase {sv.wheelbase} m, head angle {math.degrees(sv.head_angle):.4g}&deg;, "
+            f"trail {sv.trail * 1000:.4g} mm, mechanical trail "
+            f"{sv.mechanical_trail * 1000:.4g} mm) and the static wheel loads of Table 2 enter. "
+            "Signs are turn-relative: positive toward the turn centre; &phi;<sub>y</sub> &gt; 0 "
+            "when the rider leans out of the turn. A negative T/a<sub>n</sub> is a "
+            "counter-steering torque. The curves are the prediction mode at R = 12 m for "
+            "&phi;<sub>y</sub> = -3, 0, +3&deg; (Fig. 13's example) with the idealised, Roland "
+            "and Sharp tyres of Table 1. Departures from the printed equations are in the "
+            "reproduction notes (Cain &amp; Perkins 2012).</p>"
+        ),
+        ratios_fig("subject-1"),
+        ratios_fig("subject-2"),
     ]
-    speeds = np.linspace(2.0, 8.0, 61)
-    for case in ("subject-1", "subject-2"):
-        fzf, fzr = sv.loads(case)
-        ds = handling_ratios(
-            sv, speeds, FIG13_RADIUS, FIG13_RIDER_LEAN, list(TYRE_MODEL_NAMES), case
-        )
-        items.append(
-            Figure(
-                figure_svg(
-                    ratios_figure(ds, f"{VEHICLE}, {case} (F_zf {fzf:g} N, F_zr {fzr:g} N)")
-                ),
-                f"Model curves of seed 000 Figs 13 (left) and 14 (right) for {case}: R = 12 m, "
-                "phi_y = -3 (dark grey), 0 (black), +3 deg (light grey); idealised (solid), "
-                "Roland (dashed) and Sharp (dotted) tyres.",
-            )
-        )
     p = WORKED_POINT
     items.append(
         Table(
@@ -190,7 +200,7 @@ def steady_section() -> Section:
         Table(
             ["check", "value"],
             [[k, f"{v:.6g}"] for k, v in checks.items()],
-            "Independent checks (derived limits, inversion, symmetry) and the seed's slip "
+            "Independent checks (derived limits, inversion, symmetry) and the paper's slip "
             "statements (max slip about 2.4-2.6 deg with Roland's tyres, front-rear difference "
             "at most 0.4 deg) over its conditions: radii 9.14-30.48 m, speeds 1.5-9 m/s with "
             "a_n <= 0.5 g, phi_y between -2.9 and 2.7 deg (Table 3).",
@@ -226,8 +236,8 @@ def steady_section() -> Section:
         )
     )
     return Section(
-        "Steady turning: the simple model of seed 000",
-        "steady-seed000",
+        "Steady turning: the simple model of Cain & Perkins (2012)",
+        "steady-cain2012",
         items,
-        "Seed 000, sections 2.4-2.5, Tables 1-2, Figs 13-14",
+        "Cain & Perkins (2012), sections 2.4-2.5, Tables 1-2, Figs 13-14",
     )

@@ -1,8 +1,10 @@
-"""The report section of seed 000's data reduction and model comparison, on a synthetic batch
-(the seed's measured trials are not public): the reduction must recover what generated it."""
+"""The report section of Cain & Perkins' (2012) data reduction and model comparison, on a
+synthetic batch (the paper's measured trials are not public): the reduction must recover what
+generated it."""
 
 from __future__ import annotations
 
+import functools
 from typing import Any
 
 import matplotlib
@@ -12,29 +14,27 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from singletrack.report.document import Figure, Section, Table, Text, figure_svg
-from singletrack.trials.batch import BatchResult, process_trials
-from singletrack.trials.synthetic import seed000_protocol, synthetic_trial
+from singletrack.reproduce.cain2012 import SUBJECT_LOADS, TABLE3
+from singletrack.reproduce.cain2012 import synthetic_batch as _synthetic_batch
+from singletrack.trials.batch import BatchResult
 
-__all__ = ["SUBJECTS", "synthetic_batch", "trials_section"]
+__all__ = ["FIGURES", "SUBJECTS", "synthetic_batch", "trials_section"]
 
-#: Seed 000 Table 2's subjects and their static loads (front, rear), N.
-SUBJECTS = {"1": (267.0, 508.0), "2": (311.0, 556.0)}
+#: Cain & Perkins (2012) Table 2's subjects and their static loads (front, rear), N.
+SUBJECTS = SUBJECT_LOADS
 
 
+@functools.cache
 def synthetic_batch(noise: float = 1.0, truth_tyres: str = "roland") -> BatchResult:
-    """Both subjects' 54 trials each, generated from the model with ``truth_tyres``."""
-    trials = []
-    for subject, loads in SUBJECTS.items():
-        for k, (meta, u, lean) in enumerate(seed000_protocol(subject, loads)):
-            signals, _ = synthetic_trial(meta, u, lean, noise=noise, tyres=truth_tyres,
-                                         seed=1000 * int(subject) + k)  # fmt: skip
-            trials.append((meta, signals))
-    return process_trials(trials)
+    """Both subjects' 54 trials each, generated from the model with ``truth_tyres`` and each
+    subject's Table 3 mean leans (computed once per process)."""
+    return _synthetic_batch(noise, truth_tyres)
 
 
 def _fit_figure(res: BatchResult) -> Any:
-    """Seed 000 Figs 11-12: measured against predicted steer and torque (idealised tyres)."""
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4.2))
+    """Cain & Perkins (2012) Figs 11-12: measured against predicted steer and torque (idealised
+    tyres)."""
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.2), layout="constrained")
     p = res.predictions
     for lean, marker in (("into", "+"), ("normal", "o"), ("out", "x")):
         sub = p[p.lean_condition == lean]
@@ -51,6 +51,17 @@ def _fit_figure(res: BatchResult) -> Any:
     return fig
 
 
+def fit_fig() -> Figure:
+    return Figure(figure_svg(_fit_figure(synthetic_batch())),
+                  "Measured against predicted steer angle and steering torque (idealised tyres), "
+                  "by lean condition, for the synthetic batch.", "trials-fit",
+                  "the analogue of Cain & Perkins (2012) Figs 11-12")  # fmt: skip
+
+
+#: Figures that ``singletrack report --figure NAME`` regenerates alone.
+FIGURES = {"trials-fit": fit_fig}
+
+
 def trials_section() -> Section:
     res = synthetic_batch()
     t3 = [[r.subject, r.lean_condition, f"{r.mean_deg:+.3f}", f"{r.std_deg:.3f}", str(r.blocks)]
@@ -63,19 +74,21 @@ def trials_section() -> Section:
            for r in res.table4.itertuples()]  # fmt: skip
     t5 = [[r.lean_condition, f"{r.slope:.4f}", f"{r.intercept:+.4f}", f"{r.r2:.4f}", str(r.n)]
           for r in res.table5.itertuples()]  # fmt: skip
-    leans = {"into": -2.4, "normal": -0.3, "out": 2.0}
+    leans = "; ".join(f"subject {k}: " + ", ".join(f"{c} {v:+g} deg" for c, v in TABLE3[k].items())
+                      for k in SUBJECTS)  # fmt: skip
     items: list[Any] = [
         Text(
-            "<p>Seed 000's data reduction (section 2.3: IMU to bicycle frame, speed from the "
-            "reed switch, yaw rate and radius, roll from the specific force, sensor-twist "
-            "correction of the steer angle, five-second steady blocks) and its model comparison "
-            "(section 2.5, Tables 3-5), run on a <b>synthetic</b> batch: both subjects' 54 "
+            "<p>The data reduction of Cain &amp; Perkins (2012) (section 2.3: IMU to bicycle "
+            "frame, speed from the reed switch, yaw rate and radius, roll from the specific "
+            "force, sensor-twist correction of the steer angle, five-second steady blocks) and "
+            "its model comparison (section 2.5, Tables 3-5), run on a <b>synthetic</b> batch: "
+            "both subjects' 54 "
             "trials each (6 curves x 3 speeds x 3 lean conditions) written in the trial format "
             "from the steady-turn model with Roland's tyres, with sensor noise and the encoder's "
-            "0.1 deg resolution. The seed's own trials are not public, so this checks the "
-            "reduction end to end (it must recover the rider lean used to generate the data: "
-            f"{', '.join(f'{k} {v:+g} deg' for k, v in leans.items())}) rather than reproducing "
-            f"the seed's statistics. {res.trials} trials, {len(res.blocks)} blocks, "
+            "0.1 deg resolution. The paper's own trials are not public, so this checks the "
+            "reduction end to end (it must recover the rider lean used to generate the data, "
+            f"each subject's Table 3 mean: {leans}) rather than reproducing the paper's "
+            f"statistics. {res.trials} trials, {len(res.blocks)} blocks, "
             f"{len(res.predictions)} steady.</p>"),
         Table(["subject", "lean", "mean phi_y (deg)", "std (deg)", "blocks"], t3,
               "Table 3 analogue: rider lean phi_y = phi - atan(u^2/(g R)) from the measured "
@@ -83,12 +96,10 @@ def trials_section() -> Section:
         Table(["tyre", "quantity", "slope", "intercept", "R^2", "n"], t4,
               "Table 4 analogue: measured = slope x predicted + intercept (deg, N m), 95 % "
               "intervals; the roll rows against the non-leaning rider's atan(u^2/(g R)) (nominal "
-              "R, as seed 000). With Roland's tyres (the generating law) the slope is 1."),
+              "R, as in the paper). With Roland's tyres (the generating law) the slope is 1."),
         Table(["lean", "slope", "intercept", "R^2", "n"], t5,
               "Table 5 analogue: steering torque by lean condition, idealised tyres."),
-        Figure(figure_svg(_fit_figure(res)),
-               "Seed 000 Figs 11-12 analogue: measured against predicted steer angle and "
-               "steering torque (idealised tyres), by lean condition."),
+        fit_fig(),
     ]  # fmt: skip
-    return Section("Instrumented-bicycle data reduction and model comparison (seed 000)",
-                   "trials-seed000", items, "singletrack.trials")  # fmt: skip
+    return Section("Instrumented-bicycle data reduction and model comparison",
+                   "trials-cain2012", items, "Cain & Perkins (2012); singletrack.trials")  # fmt: skip
