@@ -19,8 +19,7 @@ theme:
     - scheme: default
       primary: blue grey
 plugins:
-  - search
-  - offline   # search and navigation work with the site opened from disk (file://)
+  - search    # served over http its worker searches; opened from disk the pages still read
   - mkdocstrings:
       default_handler: python
       handlers:

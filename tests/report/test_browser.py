@@ -59,11 +59,36 @@ def site(tmp_path_factory) -> Path:
     return out
 
 
-def _open(driver, path: Path) -> list[dict]:
-    """Load ``path`` from disk and return the console messages of that page."""
+@pytest.fixture(scope="module")
+def site_url(site):
+    """The site served on the loopback interface (as a reader's browser would get it: the
+    search worker does not start from file://), for the duration of the module."""
+    import functools
+    import http.server
+    import threading
+
+    handler = functools.partial(_QuietHandler, directory=str(site))
+    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
+    thread = threading.Thread(target=server.serve_forever, daemon=True)
+    thread.start()
+    yield f"http://127.0.0.1:{server.server_address[1]}"
+    server.shutdown()
+    server.server_close()
+
+
+class _QuietHandler(__import__("http.server").server.SimpleHTTPRequestHandler):
+    def log_message(self, *args):  # no request log on stderr
+        pass
+
+
+def _open(driver, where: Path | str) -> list[dict]:
+    """Load a file from disk (a Path) or a URL and return the console messages of that page."""
     driver.get_log("browser")  # drop what came before
-    driver.get(path.resolve().as_uri())
+    driver.get(where.resolve().as_uri() if isinstance(where, Path) else where)
     driver.execute_script("return document.readyState")
+    import time
+
+    time.sleep(1.0)  # let late scripts (search worker) report
     return driver.get_log("browser")
 
 
@@ -111,8 +136,8 @@ def test_report_in_the_browser(browser, report_html):
 
 
 @pytest.mark.parametrize("page", ["index.html", "balance.html"])
-def test_docs_site_in_the_browser(browser, site, page):
-    logs = _open(browser, site / page)
+def test_docs_site_in_the_browser(browser, site_url, page):
+    logs = _open(browser, f"{site_url}/{page}")
     assert not _errors(logs), _errors(logs)
     title = browser.execute_script("return document.querySelector('h1').textContent;")
     assert title.strip()

@@ -10,9 +10,9 @@ from pathlib import Path
 
 import pytest
 
-from singletrack.reproduce import PAPERS
 from singletrack.report.build import figure_names
 from singletrack.report.document import Figure, Section, Table, prefix_svg_ids, render_html
+from singletrack.reproduce import PAPERS
 
 
 class _Page(HTMLParser):
@@ -93,7 +93,8 @@ def test_no_internal_words_and_no_literal_backticks(page):
     text = " ".join(page.text)
     for pattern in (r"\b[Ss]eed \d", r"\b[Ii]ssue \d", r"tests/", r"`"):
         found = re.search(pattern, text)
-        assert found is None, f"{pattern!r} in the report: ...{text[max(0, found.start() - 60):found.end() + 60]}..."
+        context = text[max(0, found.start() - 60):found.end() + 60] if found else ""
+        assert found is None, f"{pattern!r} in the report: ...{context}..."
 
 
 def test_numbers_are_shown_to_chosen_digits(page):
