@@ -63,6 +63,7 @@ nav:
       - Balance of rear-steered bicycles: balance.md
       - Steady turning, simple model: steady.md
       - Instrumented-bicycle trials: trials.md
+      - The trial format: trial-format.md
       - Cornering trim and torque decomposition: trim.md
       - Master steering curves: master.md
       - Tyres: tyres.md
