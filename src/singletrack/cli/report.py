@@ -65,8 +65,8 @@ def register(app: typer.Typer) -> None:
         with Progress(*columns, console=err) as bar:
             task = bar.add_task("report sections", total=len(SECTION_BUILDERS))
 
-            def progress(title: str, seconds: float) -> None:
-                bar.console.print(f"  section done: {title} ({seconds:.1f} s)")
+            def progress(title: str, seconds: float, cpu: float) -> None:
+                bar.console.print(f"  done: {title} ({seconds:.1f} s, {cpu:.1f} s CPU)")
                 bar.advance(task)
 
             path = build_report(out, progress, jobs)

@@ -120,11 +120,12 @@ def build_figure(name: str) -> Figure:
     return figures[name]()
 
 
-def _timed(builder: Callable[[], Built]) -> tuple[list[Section], float]:
-    t0 = time.perf_counter()
+def _timed(builder: Callable[[], Built]) -> tuple[list[Section], float, float]:
+    """The builder's sections, its wall time and its CPU time (s)."""
+    t0, c0 = time.perf_counter(), time.process_time()
     built = builder()
     sections = [built] if isinstance(built, Section) else list(built)
-    return sections, time.perf_counter() - t0
+    return sections, time.perf_counter() - t0, time.process_time() - c0
 
 
 def _picklable(obj: Any) -> bool:
@@ -135,18 +136,19 @@ def _picklable(obj: Any) -> bool:
     return True
 
 
-def build_sections(progress: Callable[[str, float], None] | None = None,
+def build_sections(progress: Callable[[str, float, float], None] | None = None,
                    jobs: int | None = None) -> list[Section]:  # fmt: skip
     """Every section of ``SECTION_BUILDERS``, in list order. ``jobs`` worker processes (default:
-    one per core); ``progress(title, seconds)`` is called as each section is done."""
+    one per core); ``progress(title, seconds, cpu_seconds)`` is called as each section is
+    done."""
     builders = list(SECTION_BUILDERS)
     jobs = min(len(builders), jobs or os.cpu_count() or 1)
     done: dict[int, list[Section]] = {}
 
-    def finished(k: int, sections: list[Section], seconds: float) -> None:
+    def finished(k: int, sections: list[Section], seconds: float, cpu: float) -> None:
         done[k] = sections
         if progress:
-            progress(builders[k][0], seconds)
+            progress(builders[k][0], seconds, cpu)
 
     local = [k for k, (_, b) in enumerate(builders) if jobs <= 1 or not _picklable(b)]
     remote = [k for k in range(len(builders)) if k not in local]
@@ -168,7 +170,7 @@ def build_sections(progress: Callable[[str, float], None] | None = None,
 
 
 def build_report(out_dir: str | os.PathLike[str],
-                 progress: Callable[[str, float], None] | None = None,
+                 progress: Callable[[str, float, float], None] | None = None,
                  jobs: int | None = None) -> Path:  # fmt: skip
     """Build every section and write ``out_dir/index.html``; returns its path."""
     from singletrack import __version__
