@@ -39,12 +39,13 @@ def number_text(value: Any, digits: int = 4) -> str:
 
 
 def _note(entry: Any) -> Markup:
+    """The note and where its reproduction note is (the report stands alone, so the pointer is
+    the docs page and anchor, also the docs site's ``reproduction-notes.html#anchor``)."""
     note = escape(entry.note)
     if not entry.anchor:
         return Markup(note)
-    href = f"{DOCS_SITE}/reproduction-notes.html#{entry.anchor}"
-    return Markup(f'{note} <a href="{escape(href)}" title="docs/reproduction-notes.md">'
-                  f"note</a>")  # fmt: skip
+    return Markup(f'{note} See <code title="{escape(DOCS_SITE)}/reproduction-notes.html#'
+                  f'{escape(entry.anchor)}">{escape(entry.link)}</code>.')  # fmt: skip
 
 
 def _rows(table: Any) -> list[list[Any]]:
