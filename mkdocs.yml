@@ -57,6 +57,7 @@ nav:
   - Home: index.md
   - Install: install.md
   - Conventions: conventions.md
+  - Models and results: models.md
   - Tutorials:
       - Vehicles: vehicles.md
       - Linear benchmark model: linear.md
@@ -68,6 +69,7 @@ nav:
       - Master steering curves: master.md
       - Tyres: tyres.md
       - Motorcycles: motorcycles.md
+      - Design-space sweeps: sweep.md
       - Reproduction table: reproduction.md
   - Command line: cli.md
   - API reference:
@@ -78,6 +80,7 @@ nav:
       - Balance: api/balance.md
       - Steady turning and trim: api/steady.md
       - Trials: api/trials.md
+      - Sweeps: api/sweep.md
       - Reproduction: api/reproduce.md
       - Errors: api/errors.md
   - Reproduction notes: reproduction-notes.md

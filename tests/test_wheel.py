@@ -134,8 +134,9 @@ def test_report_from_the_wheel(installed: Path, tmp_path: Path) -> None:
     html = (work / "rep" / "index.html").read_text(encoding="utf-8")
     from singletrack.report.build import SECTION_BUILDERS
 
-    # one <section> per builder, each with a heading and content, and the figures inlined
-    assert html.count("<section id=") == len(SECTION_BUILDERS)
+    # at least one <section> per builder (the reproduction builder gives a summary and one per
+    # paper), each with a heading and content, and the figures inlined
+    assert html.count("<section id=") >= len(SECTION_BUILDERS) + 5
     assert html.count("<svg") >= 20
     assert html.rstrip().endswith("</html>")
 

@@ -13,8 +13,7 @@ from singletrack.steady.low_speed import (
 )
 from singletrack.steady.master import f1_zero, kinematic_steer, master_curves
 from singletrack.steady.trim import trim
-from singletrack.vehicles import load_vehicle
-from singletrack.vehicles.cornering import CorneringVehicle, load_cornering_vehicle
+from singletrack.vehicles import CorneringVehicle, load_cornering_vehicle, load_vehicle
 
 RADII = [30.0, 40.0, 50.0, 75.0, 100.0]  # seed 004 Figs 7-8
 LATERAL = np.linspace(0.5, 8.0, 16)
@@ -31,7 +30,7 @@ def test_curves_collapse(tourer):
     # or more of the torque spread, 98 % below 2 m/s^2, and 88 % of the steer spread) up to
     # 8 m/s^2; what remains grows with slip, as the seed says
     _, ds = tourer
-    assert (ds.status == "converged").all()
+    assert (ds.status == "ok").all()
     assert (ds.torque_shifted_spread < 0.15 * ds.torque_spread).all()
     assert (ds.torque_shifted_spread.isel(lateral_acceleration=slice(0, 4))
             < 0.02 * ds.torque_spread.isel(lateral_acceleration=slice(0, 4))).all()  # fmt: skip

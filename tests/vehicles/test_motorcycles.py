@@ -12,8 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from singletrack.errors import SingletrackError
-from singletrack.vehicles import derived_quantities
-from singletrack.vehicles.cornering import load_cornering_vehicle
+from singletrack.vehicles import derived_quantities, load_cornering_vehicle
 from singletrack.vehicles.motorcycles import (
     LIBRARY_FILES,
     Body,
@@ -114,7 +113,7 @@ def test_every_builtin_motorcycle_trims_at_a_moderate_point():
 
         r = trim(load_cornering_vehicle(name), 15.0, lateral_acceleration=3.0,
                  reference="mass-centre")  # fmt: skip
-        assert r.status == "converged", (name, r.reason)
+        assert r.status == "ok", (name, r.reason)
         d = derived_quantities(load_cornering_vehicle(name).bicycle)
         assert float(d["mT"]) > 100.0
 

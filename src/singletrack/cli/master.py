@@ -34,7 +34,7 @@ def register(app: typer.Typer) -> None:
         V^2/R on several radii, with f1(0) and how well the curves collapse."""
         from singletrack.report.figures.master import master_figure
         from singletrack.steady.master import master_curves
-        from singletrack.vehicles.cornering import load_cornering_vehicle
+        from singletrack.vehicles import load_cornering_vehicle
 
         v = load_cornering_vehicle(vehicle, tyre)
         R = parse_range(radii, "--radii")
@@ -44,7 +44,7 @@ def register(app: typer.Typer) -> None:
             _write(ds, out)
         if plot is not None:
             save_figure(master_figure(ds, f"{v.name}: master curves"), plot)
-        failed = int((ds.status != "converged").sum())
+        failed = int((ds.status != "ok").sum())
         if as_json:
             def clean(x: np.ndarray) -> list:
                 return np.where(np.isfinite(x), x, None).tolist()

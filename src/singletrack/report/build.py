@@ -77,6 +77,12 @@ def _trials() -> Section:
     return trials_section()
 
 
+def _sweep() -> Section:
+    from singletrack.report.sections.sweep import sweep_section
+
+    return sweep_section()
+
+
 #: (title, builder) in report order; later capabilities append theirs here.
 SECTION_BUILDERS: list[tuple[str, Callable[[], Built]]] = [
     ("reproduction of published numbers", _reproduction),
@@ -87,6 +93,7 @@ SECTION_BUILDERS: list[tuple[str, Callable[[], Built]]] = [
     ("cornering trim and torque decomposition", _trim),
     ("cornering trim: braking, accelerating, acceleration index", _trim_longitudinal),
     ("master steering curves", _master),
+    ("design-space sweeps", _sweep),
 ]
 
 #: Modules with a ``FIGURES`` dict (name -> builder) for ``singletrack report --figure``.
@@ -97,6 +104,7 @@ FIGURE_MODULES: list[str] = [
     "singletrack.report.sections.trials",
     "singletrack.report.sections.trim",
     "singletrack.report.sections.master",
+    "singletrack.report.sections.sweep",
 ]
 
 

@@ -18,7 +18,7 @@ import xarray as xr
 
 from singletrack.errors import ParameterError
 from singletrack.steady.trim import COMPONENTS, TrimResult, trim
-from singletrack.vehicles.cornering import CorneringVehicle
+from singletrack.vehicles.description import CorneringVehicle
 
 __all__ = [
     "STATUS_CODES",
@@ -30,7 +30,7 @@ __all__ = [
 ]
 
 #: Integer codes of the per-point status (NetCDF stores them as integers with flag meanings).
-STATUS_CODES = {"converged": 0, "no equilibrium": 1, "beyond friction": 2}
+STATUS_CODES = {"ok": 0, "infeasible": 1, "not-converged": 2, "failed": 3}
 
 _UNITS = {
     "roll": "rad", "steer": "rad", "pitch": "rad", "sideslip": "rad", "yaw_rate": "rad/s",
@@ -80,7 +80,7 @@ def trim_map(
 
     Examples
     --------
-    >>> from singletrack.vehicles.cornering import load_cornering_vehicle
+    >>> from singletrack.vehicles import load_cornering_vehicle
     >>> ds = trim_map(load_cornering_vehicle("benchmark"), [5.0, 10.0], [1.0, 2.0])
     >>> ds.sizes["speed"], ds.sizes["component"], int(ds.status.max())
     (2, 8, 0)
