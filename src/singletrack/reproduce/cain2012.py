@@ -12,7 +12,7 @@ import numpy as np
 
 from singletrack.reproduce.entry import ReproductionEntry
 from singletrack.steady.simple import steady_turn
-from singletrack.vehicles.steady_vehicle import load_steady_vehicle
+from singletrack.vehicles import load_steady_vehicle
 
 __all__ = ["COURSE_RADII", "TABLE3", "TABLE4_SLOPES", "TABLE5_SLOPES", "entries",
            "slip_statements", "synthetic_batch"]  # fmt: skip

@@ -10,7 +10,7 @@ from singletrack.balance.assumptions import assumption_table
 from singletrack.balance.carriage import PendulumCarriage
 from singletrack.balance.quotes import seed001_quotes
 from singletrack.reproduce.entry import ReproductionEntry
-from singletrack.vehicles.library import load_vehicle
+from singletrack.vehicles import load_vehicle
 
 __all__ = ["entries"]
 

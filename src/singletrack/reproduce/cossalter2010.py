@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from singletrack.reproduce.entry import ReproductionEntry
 from singletrack.steady.trim import trim
-from singletrack.vehicles.cornering import load_cornering_vehicle
+from singletrack.vehicles import load_cornering_vehicle
 
 __all__ = ["QUOTED_EXAMPLE", "TOURER", "entries", "quoted_example"]
 

@@ -29,8 +29,7 @@ def eq13_entry() -> ReproductionEntry:
     from singletrack.balance.assumptions import apply_assumptions
     from singletrack.steady.low_speed import karanam_chatterjee_eq13
     from singletrack.steady.master import f1_zero
-    from singletrack.vehicles.cornering import CorneringVehicle
-    from singletrack.vehicles.library import load_vehicle
+    from singletrack.vehicles import CorneringVehicle, load_vehicle
 
     a3 = apply_assumptions(load_vehicle("benchmark"), ["A3"])
     printed = karanam_chatterjee_eq13(a3, as_printed=True)
@@ -56,7 +55,7 @@ def table3_entries() -> list[ReproductionEntry]:
 def collapse_entries() -> list[ReproductionEntry]:
     """What remains of the spread over radii after the shift, torque and steer."""
     from singletrack.steady.master import master_curves
-    from singletrack.vehicles.cornering import load_cornering_vehicle
+    from singletrack.vehicles import load_cornering_vehicle
 
     name, tyre = COLLAPSE_VEHICLE
     ds = master_curves(load_cornering_vehicle(name, tyre), COLLAPSE_RADII, COLLAPSE_LATERAL,

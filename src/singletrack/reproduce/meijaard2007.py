@@ -14,7 +14,7 @@ from singletrack.linear.eigen import eigen_sweep
 from singletrack.linear.matrices import benchmark_matrices
 from singletrack.linear.published import CRITICAL_SPEEDS, EIGENVALUES, MATRICES, SPEEDS
 from singletrack.reproduce.entry import ReproductionEntry
-from singletrack.vehicles.library import load_vehicle
+from singletrack.vehicles import load_vehicle
 
 __all__ = ["entries"]
 

@@ -29,7 +29,7 @@ from singletrack.report.figures.balance import (
     steer_input_figure,
     uprighting_figure,
 )
-from singletrack.vehicles.library import builtin_vehicles, load_vehicle
+from singletrack.vehicles import builtin_vehicles, load_vehicle
 
 __all__ = ["FIGURES", "balance_section", "strategy_rides"]
 

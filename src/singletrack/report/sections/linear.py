@@ -9,7 +9,7 @@ from singletrack.linear.eigen import eigen_sweep
 from singletrack.linear.published import CRITICAL_SPEEDS
 from singletrack.report.document import Figure, Section, Table, Text, figure_svg
 from singletrack.report.figures.linear import eigenvalue_figure
-from singletrack.vehicles.library import builtin_vehicles, load_vehicle
+from singletrack.vehicles import builtin_vehicles, load_vehicle
 
 __all__ = ["FIGURES", "linear_section"]
 
