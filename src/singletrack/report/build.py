@@ -96,6 +96,10 @@ SECTION_BUILDERS: list[tuple[str, Callable[[], Built]]] = [
     ("design-space sweeps", _sweep),
 ]
 
+#: Rough CPU cost of the heavy builders (s), to start them first; others count as 0.
+_EXPECTED_CPU_SECONDS = {"_trim_longitudinal": 22.0, "_trim": 14.0, "_reproduction": 12.0,
+                         "_balance": 9.0, "_trials": 8.0}  # fmt: skip
+
 #: Modules with a ``FIGURES`` dict (name -> builder) for ``singletrack report --figure``.
 FIGURE_MODULES: list[str] = [
     "singletrack.report.sections.linear",
@@ -159,7 +163,9 @@ def build_sections(progress: Callable[[str, float, float], None] | None = None,
             progress(builders[k][0], seconds, cpu)
 
     local = [k for k, (_, b) in enumerate(builders) if jobs <= 1 or not _picklable(b)]
-    remote = [k for k in range(len(builders)) if k not in local]
+    # the longest sections first, so that the workers finish together (report order is kept)
+    remote = sorted((k for k in range(len(builders)) if k not in local),
+                    key=lambda k: -_EXPECTED_CPU_SECONDS.get(builders[k][1].__name__, 0.0))
     if remote:
         import multiprocessing
         from concurrent.futures import ProcessPoolExecutor, as_completed
