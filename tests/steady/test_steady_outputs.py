@@ -213,8 +213,8 @@ def test_cli_steady_bad_vehicle_files(run_cli, tmp_path):
 
 def test_report_section_matches_api_and_cli(run_cli):
     """The worked operating point of the report table, steady_turn() and `singletrack steady
-    --json` agree (the table shows 10 significant digits)."""
-    assert dict(SECTION_BUILDERS)["steady turning (seed 000)"].__name__ == "_steady"
+    --json` agree (the table shows 6 significant digits)."""
+    assert dict(SECTION_BUILDERS)["steady turning, simple model"].__name__ == "_steady"
     section = steady_section()
     figures = [i for i in section.items if isinstance(i, Figure)]
     assert len(figures) == 2 and all("subject-" in f.caption for f in figures)
@@ -257,7 +257,7 @@ def test_report_section_matches_api_and_cli(run_cli):
                 n for n in cli_values if n.startswith(key + "_") or n == key)
             expected = math.degrees(value) if name.endswith("_deg") else value
             assert cli[name] == pytest.approx(expected, rel=1e-15, abs=0), (tyre, key)
-            assert float(cell) == pytest.approx(value * factor, rel=1e-9, abs=1e-12), (tyre, key)
+            assert float(cell) == pytest.approx(value * factor, rel=6e-6, abs=1e-12), (tyre, key)
         assert row[-1] == "ok"
 
 

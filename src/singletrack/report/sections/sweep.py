@@ -11,7 +11,7 @@ from singletrack.report.document import Figure, Section, Table, Text, figure_svg
 from singletrack.report.figures.sweep import backward_figure
 from singletrack.sweep.search import backward_stability_search, design_eigenvalues
 
-__all__ = ["sweep_section"]
+__all__ = ["FIGURES", "sweep_section"]
 
 _LABELS = {"c": "trail c (m)", "head_angle_deg": "head angle (deg)", "w": "wheelbase w (m)",
            "xB": "xB (m)", "zB": "zB (m, down)", "mB": "mB (kg)", "xH": "xH (m)",
@@ -76,9 +76,19 @@ def sweep_section(n: int = 16384) -> Section:
         curves["closest design"] = design_eigenvalues("benchmark", best, speeds).real[:, 0]
     items.append(Figure(figure_svg(backward_figure(-speeds, curves)),
                         "Largest real part of the eigenvalues against the speed backwards; "
-                        "below zero would be self-stable."))  # fmt: skip
+                        "below zero would be self-stable.", "sweep-backward",
+                        "the backward self-stability question Coller (2025) cites"))  # fmt: skip
     return Section("Design-space sweeps: self-stable backwards?", "sweep", items,
                    "singletrack.sweep")
+
+
+def backward_fig() -> Figure:
+    """The section's figure (it needs the whole search)."""
+    return next(i for i in sweep_section().items if isinstance(i, Figure))
+
+
+#: Figures that ``singletrack report --figure NAME`` regenerates alone.
+FIGURES = {"sweep-backward": backward_fig}
 
 
 def _bench_value(key: str) -> str:
