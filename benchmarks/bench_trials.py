@@ -32,9 +32,9 @@ GOAL_MEMORY = 3.0
 
 def hour_trial(seconds: float = 3600.0, rate: float = 1000.0):
     """A synthetic trial's steady part tiled to ``seconds`` with continuous time and wheel."""
-    from singletrack.trials import seed000_protocol, synthetic_trial
+    from singletrack.trials import cain2012_protocol, synthetic_trial
 
-    meta, u, lean = seed000_protocol()[30]
+    meta, u, lean = cain2012_protocol()[30]
     signals, truth = synthetic_trial(meta, u, lean, steady_seconds=20.0, rate=rate, noise=1.0)
     sel = signals["time"] >= truth["steady_start"] + 1.0
     n = int(seconds * rate)

@@ -1,11 +1,11 @@
-"""Steady-cornering trim maps (seed 003): singletrack's vectorised solve against a per-point
+"""Steady-cornering trim maps (Cossalter et al. (2010)): singletrack's vectorised solve against a per-point
 solver on the same equations.
 
 The named baseline is ``scipy.optimize.root(method="hybr")`` (MINPACK's hybrid Powell method)
 called once per operating point on singletrack's own residual function, from the same initial
-guess: what a user writes who solves the seed's algebraic trim point by point, as the seed
+guess: what a user writes who solves the paper's algebraic trim point by point, as the paper
 describes. Both solve the same equations, so the difference of the results is the solvers'
-tolerance only; it is printed. The grid is seed 003's: 5-30 m/s x 0-6 m/s^2 (26 x 13), for the
+tolerance only; it is printed. The grid is Cossalter et al.'s (2010): 5-30 m/s x 0-6 m/s^2 (26 x 13), for the
 Sharp-Limebeer tourer with its MF-MC tyres and full decomposition; then the scaling with grid
 size (time per point) for singletrack alone.
 """

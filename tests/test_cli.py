@@ -138,12 +138,12 @@ def test_eig_plot_bad_suffix(run_cli, tmp_path):
 
 
 def test_validation_json_equals_api(run_cli):
-    """`validation rsb1 --steering rear --json`: the coefficients of seed 001 S7 Eq. (4)."""
+    """`validation rsb1 --steering rear --json`: the coefficients of Coller (2025) S7 Eq. (4)."""
     argv = ["validation", "rsb1", "--steering", "rear", "--speeds", "1,2.1", "--json"]
     got = _json(run_cli, argv)
     api = validation_model(load_vehicle("rsb1"), np.array([1.0, 2.1]), "rear").to_dict()
     assert got == json.loads(json.dumps(api))
-    assert round(got["I_c1"], 2) == 80.82  # seed 001 S7 Table 1
+    assert round(got["I_c1"], 2) == 80.82  # Coller (2025) S7 Table 1
     assert round(got["mh"], 2) == 80.95
     assert round(got["K_2"], 2) == 71.68
 

@@ -1,4 +1,4 @@
-"""Seed 001 S7: assumptions A1-A4 as parameter transformations, Table 1, uprighting moment."""
+"""Coller (2025) S7: assumptions A1-A4 as parameter transformations, Table 1, uprighting moment."""
 
 import numpy as np
 import pytest
@@ -24,7 +24,7 @@ def table():
 
 @pytest.mark.parametrize("row", ["A2+A3+A4", "All"])
 def test_table1_rows_reproduced_to_printed_digits(table, row):
-    # seed 001 S7 Table 1: A2+A3+A4 -> C_1 50.19, K_2 75.37; All -> 49.39, 74.27
+    # Coller (2025) S7 Table 1: A2+A3+A4 -> C_1 50.19, K_2 75.37; All -> 49.39, 74.27
     for k, printed in zip(COEFFS, S7_TABLE1[row], strict=True):
         digits = 2 if k in ("I_c1", "mh", "C_1", "K_2") else 3
         assert round(table[row].ours[k], digits) == pytest.approx(printed, abs=1e-12), k
@@ -36,13 +36,13 @@ def test_table1_pendulum_columns_unchanged_by_any_assumption(table):
 
 
 def test_table1_none_row(table):
-    # I_c1, mh, C_1, K_2 to the printed digits; M_delta and K_0 differ (S7 kept the
+    # I_c1, mh, C_1, K_2 to the printed digits; M_delta and K_0 differ (Coller (2025) S7 kept the
     # benchmark's steer-assembly terms, see test_rear_steered and the reproduction notes)
     ours = table["None"].ours
     assert round(ours["C_1"], 2) == 51.48 and round(ours["K_2"], 2) == 71.68
     assert ours["M_delta"] == pytest.approx(1.586, abs=1e-3)
     assert ours["K_0"] == pytest.approx(1.930, abs=1e-3)
-    # and they are S7 Eq. (5)-(6), M_delta = I_Alx + mu I_Txz and K_0 = m_A u_A + mu m alpha,
+    # and they are Coller (2025) S7 Eq. (5)-(6), M_delta = I_Alx + mu I_Txz and K_0 = m_A u_A + mu m alpha,
     # evaluated with rsb1's own steer-assembly terms (MPRS's derived quantities)
     d = derived_quantities(load_vehicle("rsb1"))
     mu = float(d["mu"])
@@ -53,7 +53,7 @@ def test_table1_none_row(table):
 
 def test_table1_a3_a4_row_static_and_inertial_terms(table):
     # with the steer assembly lumped into the pendulum, M_delta = mu m alpha h and
-    # K_0 = mu m alpha (S7 Eq. 5-6 with u_A = 0): the printed 1.174 and 1.364
+    # K_0 = mu m alpha (Coller (2025) S7 Eq. 5-6 with u_A = 0): the printed 1.174 and 1.364
     r = table["A3+A4"].ours
     assert round(r["M_delta"], 3) == 1.174
     assert round(r["K_0"], 3) == 1.364
@@ -62,7 +62,7 @@ def test_table1_a3_a4_row_static_and_inertial_terms(table):
     assert r["M_delta"] == pytest.approx(mu * m * alpha * h, rel=1e-12)
     assert r["K_0"] == pytest.approx(mu * m * alpha, rel=1e-12)
     # C_1 then follows as mu(S_T + m h) + S_F cos(lam) + m alpha h cos(lam)/beta = 49.52, not
-    # the printed 51.49, which needs the unlumped ITxz (S7 used two different ITxz in one row)
+    # the printed 51.49, which needs the unlumped ITxz (Coller (2025) S7 used two different ITxz in one row)
     assert r["C_1"] == pytest.approx(49.52, abs=5e-3)
     # the symbolic form, C1_phidelta = mu S_T + S_F cos(lam) + I_Txz cos(lam)/beta + mu m h
     # (MPRS Eq. A.?), on the lumped set: its I_Txz is the point mass's, not the benchmark's
@@ -75,7 +75,7 @@ def test_table1_a3_a4_row_static_and_inertial_terms(table):
 
 
 def test_all_assumptions_give_the_symbolic_row():
-    # S7 Table 1 "All, Symbolic": M_delta = K_0 = 0, C_1 = m h alpha / beta, K_2 = m h / beta
+    # Coller (2025) S7 Table 1 "All, Symbolic": M_delta = K_0 = 0, C_1 = m h alpha / beta, K_2 = m h / beta
     for name in ("rsb1", "ezrsb", "benchmark", "browser"):
         bike = load_vehicle(name)
         d = derived_quantities(bike)
@@ -112,7 +112,7 @@ def test_unknown_assumption_is_an_error():
 
 
 def test_uprighting_moment_terms_sum_and_simplified_form():
-    # S7 Eq. (11): with A1-A4 the moment is -v m h alpha/beta delta' + v^2 m h/beta delta
+    # Coller (2025) S7 Eq. (11): with A1-A4 the moment is -v m h alpha/beta delta' + v^2 m h/beta delta
     steer = LogisticSteer()
     t = np.linspace(-1, 1.5, 201)
     bike = load_vehicle("rsb1")

@@ -1,4 +1,4 @@
-"""CLI verbs of seed 001 give the API's numbers."""
+"""CLI verbs of Coller (2025) give the API's numbers."""
 
 import json
 
@@ -76,17 +76,17 @@ def test_uprighting_json_equals_api_and_closed_form(capsys):
     api = uprighting_moment(m, 1.1, s(t), s.derivative(t), s.second_derivative(t))
     for k, v in api.items():
         np.testing.assert_allclose(out["moments"][k], v, rtol=1e-13, atol=1e-12)
-    # S7 Eq. (4)'s right side typed out: M_delta d'' - g K_0 d - v C_1 d' + v^2 K_2 d
+    # Coller (2025) S7 Eq. (4)'s right side typed out: M_delta d'' - g K_0 d - v C_1 d' + v^2 K_2 d
     d, dd, ddd = s(t), s.derivative(t), s.second_derivative(t)
     total = m.M_delta * ddd - m.g * m.K_0 * d - 1.1 * m.C_1 * dd + 1.1**2 * m.K_2 * d
     np.testing.assert_allclose(out["moments"]["total"], total, rtol=1e-12, atol=1e-12)
 
 
 def test_quotes_json(capsys):
-    from singletrack.balance.quotes import seed001_quotes
+    from singletrack.balance.quotes import coller2025_quotes
 
     out = run_json(capsys, ["quotes", "--json"])
-    api = seed001_quotes()
+    api = coller2025_quotes()
     assert [q["printed"] for q in out["quotes"]] == [q.printed for q in api]
     assert sum(not q["follows"] for q in out["quotes"]) == 5
     assert out["rsb1_speed_of_largest_b_u_below_crossover"] == pytest.approx(
@@ -94,7 +94,7 @@ def test_quotes_json(capsys):
 
 
 def test_front_steered_crossover_is_shown(capsys):
-    # seed 001: both bikes lose controllability at the crossover speed; the front-steered one
+    # Coller (2025): both bikes lose controllability at the crossover speed; the front-steered one
     # loses its stable mode there (and stays stabilisable)
     assert main(["balance", "paper-front", "--steering", "front", "--speeds", "1"]) in (0, None)
     out = capsys.readouterr().out

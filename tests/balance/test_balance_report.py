@@ -5,7 +5,7 @@ import pytest
 
 from singletrack.balance.assumptions import assumption_table
 from singletrack.balance.carriage import PAPER_RSB1
-from singletrack.balance.quotes import seed001_quotes
+from singletrack.balance.quotes import coller2025_quotes
 from singletrack.report.sections.balance import balance_section
 from singletrack.vehicles import load_vehicle
 
@@ -25,7 +25,7 @@ def _captions(section):
 
 def test_quotes_table_is_the_api(section):
     quotes = next(t for t in _tables(section) if "quoted number" in t.caption)
-    api = seed001_quotes()
+    api = coller2025_quotes()
     assert len(quotes.rows) == len(api)
     for row, q in zip(quotes.rows, api, strict=True):
         assert float(row[1]) == q.printed
@@ -34,10 +34,10 @@ def test_quotes_table_is_the_api(section):
 
 
 def test_table1_rows_in_the_report(section):
-    t1 = next(t for t in _tables(section) if "S7 Table 1" in t.caption)
+    t1 = next(t for t in _tables(section) if "Coller (2025) S7 Table 1" in t.caption)
     api = {r.row: r for r in assumption_table(load_vehicle("rsb1"))}
     by_row = {row[0]: row for row in t1.rows}
-    # the closed-form rows, to the printed digits (S7 Table 1)
+    # the closed-form rows, to the printed digits (Coller (2025) S7 Table 1)
     assert by_row["A2+A3+A4"][5] == "50.19 / 50.19" and by_row["A2+A3+A4"][6] == "75.37 / 75.37"
     assert by_row["All"][5] == "49.39 / 49.39" and by_row["All"][6] == "74.27 / 74.27"
     assert set(by_row) == set(api)

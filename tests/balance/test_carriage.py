@@ -1,4 +1,4 @@
-"""Pendulum-on-carriage kinematics (seed 001 Eqs 7-11, Figs 7-10)."""
+"""Pendulum-on-carriage kinematics (Coller (2025) Eqs 7-11, Figs 7-10)."""
 
 import numpy as np
 import pytest
@@ -19,7 +19,7 @@ T = np.linspace(-1.0, 1.5, 2501)
 
 
 def test_logistic_rise_time_is_half_a_second():
-    # seed 001 Eq. (14) and Fig 7: A = 30 deg, k = 8.79 1/s, 10-90 % rise time 0.5 s
+    # Coller (2025) Eq. (14) and Fig 7: A = 30 deg, k = 8.79 1/s, 10-90 % rise time 0.5 s
     steer = LogisticSteer()
     t10 = -np.log(9) / steer.rate
     t90 = np.log(9) / steer.rate
@@ -56,7 +56,7 @@ def test_both_carriages_end_with_the_same_heading_and_unsteered_path():
 
 
 def test_rear_steered_wheel_swings_out_first():
-    # seed 001 Fig 8B: a left turn of the rear-steered carriage swings the steered wheel right
+    # Coller (2025) Fig 8B: a left turn of the rear-steered carriage swings the steered wheel right
     rear = carriage_paths(1.1, 1.09, 0.665, "rear", T)
     front = carriage_paths(1.1, 1.09, 0.665, "front", T)
     assert rear.s[:, 1].min() < -0.2  # 0.278 m to the right
@@ -95,7 +95,7 @@ def test_lateral_split_and_signs():
 
 
 def test_crossover_speeds_quoted_by_seed():
-    # seed 001: "approximately 2.1 m/s" (RSB1) and "approximately 0.4 m/s" (EZRSB), Eq. (23)
+    # Coller (2025): "approximately 2.1 m/s" (RSB1) and "approximately 0.4 m/s" (EZRSB), Eq. (23)
     assert PAPER_RSB1.crossover_speed == pytest.approx(
         0.61 * 1.09 * np.sqrt(94 * 9.81 * 0.861 / 80.8)
     )

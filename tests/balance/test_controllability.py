@@ -1,4 +1,4 @@
-"""State space, controllability, PBH stabilisability, balance authority (seed 001 Eqs 17-24)."""
+"""State space, controllability, PBH stabilisability, balance authority (Coller (2025) Eqs 17-24)."""
 
 import dataclasses
 
@@ -25,7 +25,7 @@ V = np.linspace(0.0, 6.0, 121)
 
 
 def eq24(c: PendulumCarriage, v, sign=-1.0):
-    """Seed 001 Eq. (24), typed in independently (sign +1: the front-steered variant)."""
+    """Coller (2025) Eq. (24), typed in independently (sign +1: the front-steered variant)."""
     return 0.5 * (
         v**2 / (c.g * c.beta) + sign * c.alpha * v / c.beta * np.sqrt(c.m * c.h / (c.g * c.I_c1))
     )
@@ -63,7 +63,7 @@ def test_transformed_model_is_the_original_in_shifted_coordinates():
 
 
 def test_drift_line_of_equilibria():
-    # seed 001: (theta, omega) = (-delta v^2 / (beta g), 0) are equilibria of Eq. (19)
+    # Coller (2025): (theta, omega) = (-delta v^2 / (beta g), 0) are equilibria of Eq. (19)
     v, delta = 1.7, 0.2
     A, _ = simplified_state_space(PAPER_RSB1, v, "rear")
     x = np.array([-delta * v**2 / (1.09 * 9.81), 0.0, delta])
@@ -74,7 +74,7 @@ def test_drift_line_of_equilibria():
     "carriage,steering", [(PAPER_RSB1, "rear"), (PAPER_FRONT, "front"), (PAPER_EZRSB, "rear")]
 )
 def test_controllability_singular_exactly_at_zero_and_alpha_sqrt(carriage, steering):
-    # seed 001: singular at v = 0 and v = alpha sqrt(mgh/I_c1), for both bikes
+    # Coller (2025): singular at v = 0 and v = alpha sqrt(mgh/I_c1), for both bikes
     vc = carriage.crossover_speed
     for make in (simplified_state_space, transformed_state_space):
         A, B = make(carriage, np.array([0.0, vc, 0.5 * vc, 1.5 * vc]), steering)
@@ -95,7 +95,7 @@ def test_controllability_matrix_matches_python_control():
 
 
 def test_pbh_rear_loses_unstable_mode_front_only_stable_mode():
-    # seed 001 "Controllability and Stabilizability": at v_cr the rear-steered bike cannot be
+    # Coller (2025) "Controllability and Stabilizability": at v_cr the rear-steered bike cannot be
     # stabilised (its unstable mode +p is uncontrollable); the front-steered one loses -p only
     rear = balance_analysis(PAPER_RSB1, [PAPER_RSB1.crossover_speed], "rear")
     front = balance_analysis(PAPER_FRONT, [PAPER_FRONT.crossover_speed], "front")
@@ -113,7 +113,7 @@ def test_pbh_rear_loses_unstable_mode_front_only_stable_mode():
 
 
 def test_quoted_authority_numbers():
-    # seed 001 text: |b_u| at most about 0.05 at half the crossover speed, p/z = 2 there;
+    # Coller (2025) text: |b_u| at most about 0.05 at half the crossover speed, p/z = 2 there;
     # EZRSB b_u about 0.06 at 1.1 m/s; RSB1 at 1.6 m/s: b_u 0.04 and p/z 1.3;
     # RSB1 at 0.7 m/s: p/z 3.0 (b_u is 0.045, not the printed 0.04: see reproduction notes)
     vh = PAPER_RSB1.crossover_speed / 2
@@ -159,7 +159,7 @@ def test_full_model_authority_reduces_to_eq24_under_all_assumptions():
 
 
 def test_full_model_authority_is_component_along_unstable_eigenvector():
-    # independent route: state [xi, omega, delta] from S7 Eq. (4) with xi = theta - M_d/I delta,
+    # independent route: state [xi, omega, delta] from Coller (2025) S7 Eq. (4) with xi = theta - M_d/I delta,
     # shifted so the drift has no delta column; b_u from solving V b = B~ numerically
     m = validation_model(load_vehicle("rsb1"), 0.0, "rear")
     I, mh, g = float(m.I_c1), float(m.mh), float(m.g)

@@ -1,11 +1,11 @@
-"""Closed-loop riding strategies and seed 001's quoted numbers."""
+"""Closed-loop riding strategies and Coller's (2025) quoted numbers."""
 
 import numpy as np
 import pytest
 
 from singletrack.balance.carriage import PAPER_EZRSB, PAPER_RSB1
 from singletrack.balance.controllability import transformed_state_space
-from singletrack.balance.quotes import seed001_quotes
+from singletrack.balance.quotes import coller2025_quotes
 from singletrack.balance.riding import lqr_rider, ride
 from singletrack.errors import ParameterError
 
@@ -18,7 +18,7 @@ def test_lqr_gains_stabilise_the_linear_model_at_design_speed():
 
 
 def test_ride_fast_works_on_ezrsb_and_fails_on_rsb1():
-    # seed 001: "Ride fast" works for EZRSB (crossover 0.39 m/s) ...
+    # Coller (2025): "Ride fast" works for EZRSB (crossover 0.39 m/s) ...
     ez = ride(PAPER_EZRSB, 1.5, lqr_rider(PAPER_EZRSB, 1.5, "rear"), "rear")
     assert ez.upright
     # ... but RSB1 cannot be pushed beyond its 2.08 m/s crossover: the same strategy (designed
@@ -43,10 +43,10 @@ def test_ride_validates_its_inputs():
 
 
 def test_quotes_that_follow_and_those_that_do_not():
-    # seed 001's numbers against its own Eq. (23)-(24): all follow but three, which the
-    # reproduction notes explain (the seed divided by rounded crossover speeds; and 0.045
+    # Coller's (2025) numbers against its own Eq. (23)-(24): all follow but three, which the
+    # reproduction notes explain (the paper divided by rounded crossover speeds; and 0.045
     # printed as 0.04)
-    failing = {q.text for q in seed001_quotes() if not q.follows}
+    failing = {q.text for q in coller2025_quotes() if not q.follows}
     assert failing == {
         "EZRSB: 1.1 m/s 'about 2.75 times larger than the crossover speed'",
         "EZRSB at 2.1 m/s: z/p = 5.25",
@@ -54,11 +54,11 @@ def test_quotes_that_follow_and_those_that_do_not():
         "RSB1 speed for z/p = 2.75: 5.8 m/s",
         "RSB1 at 0.7 m/s: |b_u| = 0.04",
     }
-    by_text = {q.text: q for q in seed001_quotes()}
+    by_text = {q.text: q for q in coller2025_quotes()}
     assert by_text["RSB1 speed for z/p = 2.75: 5.8 m/s"].computed == pytest.approx(
         2.75 * 2.0843, abs=1e-3
     )
-    assert pytest.approx(2.75) == 1.1 / 0.4  # the seed's arithmetic with the rounded 0.4 m/s
+    assert pytest.approx(2.75) == 1.1 / 0.4  # the paper's arithmetic with the rounded 0.4 m/s
     assert pytest.approx(5.25) == 2.1 / 0.4
     # Eq. (24) for the rear-steered carriage typed out: b_u = (v^2 - v v_cr) / (2 g beta), with
     # EZRSB's v_cr = 0.2 * 0.62 * sqrt(94 * 9.81 * 0.861 / 80.8); 0.41 would need v = 2.44 m/s

@@ -166,9 +166,9 @@ def _trial_base() -> tuple[str, str, bytes]:
     import tomli_w  # noqa: F401
 
     from singletrack.trials.format import write_trial
-    from singletrack.trials.synthetic import seed000_protocol, synthetic_trial
+    from singletrack.trials.synthetic import cain2012_protocol, synthetic_trial
 
-    meta, u, lean = seed000_protocol("1", (267.0, 508.0))[0]
+    meta, u, lean = cain2012_protocol("1", (267.0, 508.0))[0]
     signals, _ = synthetic_trial(meta, u, lean, noise=0.0, tyres="roland", seed=0)
     short = {k: v[:_TRIAL_ROWS] for k, v in signals.items()}
     tmp = BAD / "_trial"

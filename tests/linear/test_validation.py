@@ -1,5 +1,5 @@
-"""The steer-angle-input validation model of seed 001 (Eq. 2, and its rear-steer form S7
-Eq. 3-4): coefficients of rsb1 against S7 Table 1, zeros and poles, front vs rear."""
+"""The steer-angle-input validation model of Coller (2025) (Eq. 2, and its rear-steer form S7
+Eq. 3-4): coefficients of rsb1 against Coller (2025) S7 Table 1, zeros and poles, front vs rear."""
 
 from __future__ import annotations
 
@@ -21,18 +21,18 @@ def rsb1_rear():
 
 
 def test_rsb1_pendulum_coefficients_table_1(rsb1_rear):
-    """Seed 001 S7 Table 1 (every row): I_c1 = 80.82 kg m^2 and m h = 80.95 kg m."""
+    """Coller (2025) S7 Table 1 (every row): I_c1 = 80.82 kg m^2 and m h = 80.95 kg m."""
     assert round(float(rsb1_rear.I_c1), 2) == 80.82
     assert round(float(rsb1_rear.mh), 2) == 80.95
 
 
 def test_rsb1_k2_table_1(rsb1_rear):
-    """Seed 001 S7 Table 1, "None" row: K_2 = 71.68 kg (Eq. 9)."""
+    """Coller (2025) S7 Table 1, "None" row: K_2 = 71.68 kg (Eq. 9)."""
     assert round(float(rsb1_rear.K_2), 2) == 71.68
 
 
 def test_rsb1_c1_table_1(rsb1_rear):
-    """Seed 001 S7 Table 1, "None" row: C_1 = 51.48 kg m (Eq. 7), within 0.01.
+    """Coller (2025) S7 Table 1, "None" row: C_1 = 51.48 kg m (Eq. 7), within 0.01.
 
     C_1 = C1[phi, delta] depends on I_Txz, which depends on where the rsb1 construction puts
     the front frame H (choice 2 in vehicles/rear_steered.py)."""
@@ -41,8 +41,8 @@ def test_rsb1_c1_table_1(rsb1_rear):
 
 def test_rsb1_m_delta_and_k0_are_the_full_model_values(rsb1_rear):
     """Our M_delta and K_0 are the exact benchmark-model terms M[phi, delta] and -K0[phi, delta]
-    of rsb1 (S7 Eq. 5 and 6 with rsb1's own steer assembly): 1.586 and 1.930, the remaining
-    difference from Table 1's 1.384 and 1.564 documented in vehicles/rear_steered.py (S7 kept the
+    of rsb1 (Coller (2025) S7 Eq. 5 and 6 with rsb1's own steer assembly): 1.586 and 1.930, the remaining
+    difference from Table 1's 1.384 and 1.564 documented in vehicles/rear_steered.py (Coller (2025) S7 kept the
     benchmark's steer-assembly terms; see the next test)."""
     m = benchmark_matrices(RSB1)
     assert float(rsb1_rear.M_delta) == m.M[0, 1]
@@ -52,7 +52,7 @@ def test_rsb1_m_delta_and_k0_are_the_full_model_values(rsb1_rear):
 
 
 def test_rsb1_m_delta_k0_recomputed_the_s7_way():
-    """Seed 001 S7 Table 1 "None" row, M_delta = 1.384 kg m^2 and K_0 = 1.564 kg m, come from
+    """Coller (2025) S7 Table 1 "None" row, M_delta = 1.384 kg m^2 and K_0 = 1.564 kg m, come from
     Eq. (5) and (6) with the benchmark's steer-assembly terms (I_lambda_x, m_A u_A: Meijaard et
     al. 2007 Eq. A19-A20) but rsb1's caster ratio mu, I_Txz and m alpha:
 
@@ -68,7 +68,7 @@ def test_rsb1_m_delta_k0_recomputed_the_s7_way():
 
 
 def test_rsb1_other_table_1_rows_the_s7_way():
-    """Seed 001 S7 Table 1, recomputed from Eq. (5)-(6) the same way, to the printed digits:
+    """Coller (2025) S7 Table 1, recomputed from Eq. (5)-(6) the same way, to the printed digits:
     "A4 Only" (I_A terms dropped, I_U13 = m alpha h): M_delta = m_A u_A h_A + mu m alpha h =
     1.285, K_0 = 1.564; "A3, & A4" (also u_A = 0): M_delta = mu m alpha h = 1.174,
     K_0 = mu m alpha = 1.364."""
@@ -83,7 +83,7 @@ def test_rsb1_other_table_1_rows_the_s7_way():
 
 
 def test_validation_model_coefficients_are_the_roll_row():
-    """Seed 001 Eq. (2) is the roll row of the benchmark equations: I_c1 = M_pp, m h = -K0_pp,
+    """Coller (2025) Eq. (2) is the roll row of the benchmark equations: I_c1 = M_pp, m h = -K0_pp,
     M_delta = M_pd, K_0 = -K0_pd, C_1 = C1_pd, K_2 = K2_pd, for either steering sense."""
     m = benchmark_matrices(BENCHMARK)
     for steering in ("front", "rear"):
@@ -123,9 +123,9 @@ def test_zeros_equal_python_control(name, steering):
 
 
 def test_rear_at_v_equals_front_at_minus_v():
-    """Seed 001 S7 Eq. (3)-(4). Front steering is Eq. (2) with theta = -phi:
+    """Coller (2025) S7 Eq. (3)-(4). Front steering is Eq. (2) with theta = -phi:
         I_c1 theta'' - m g h theta = M_delta delta'' - g K_0 delta + v C_1 delta' + v^2 K_2 delta,
-    and S7's rear form (4) maps v -> -v (theta -> -theta, then multiply by -1):
+    and Coller (2025) S7's rear form (4) maps v -> -v (theta -> -theta, then multiply by -1):
         I_c1 theta'' - m g h theta = M_delta delta'' - g K_0 delta - v C_1 delta' + v^2 K_2 delta.
     Only the odd-in-v swing-out term changes sign, so the rear model at v has exactly the numerator,
     hence the zeros, of the front model at -v; and since s -> -s flips the same term, the rear
@@ -144,7 +144,7 @@ def test_rear_at_v_equals_front_at_minus_v():
 
 
 def test_rear_steered_zero_is_non_minimum_phase():
-    """Seed 001: the rear-steered bicycle has a right-half-plane zero at every speed (it is
+    """Coller (2025): the rear-steered bicycle has a right-half-plane zero at every speed (it is
     non-minimum phase), while the front-steered benchmark's zeros at speed are in the left half
     plane beyond the low-speed range (zeros of M_delta s^2 + v C_1 s + v^2 K_2 - g K_0)."""
     rear = validation_model(RSB1, SPEEDS[1:], "rear").zeros()

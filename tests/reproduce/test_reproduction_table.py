@@ -123,7 +123,7 @@ def test_coller2025_crossover_and_balance_authority_closed_forms(rows):
 
 
 def test_coller2025_s7_table1_closed_form_rows(rows):
-    # S7 Table 1 "All": C_1 = m h alpha / beta with alpha = x_T = 0.665 m, beta = 1.09 m;
+    # Coller (2025) S7 Table 1 "All": C_1 = m h alpha / beta with alpha = x_T = 0.665 m, beta = 1.09 m;
     # "A2, A3 & A4": C_1 = S_F + m h alpha / beta (S_F = I_Fyy / r_F of the benchmark wheel)
     import singletrack as st
 
@@ -131,9 +131,9 @@ def test_coller2025_s7_table1_closed_form_rows(rows):
     mh = 80.95
     c1_all = mh * 0.665 / 1.09
     s_f = rsb["IFyy"] / rsb["rF"]
-    assert _find(rows, "coller2025", "S7 Eq. (4) coefficient C_1 of rsb1, all")[0]["computed"] == \
+    assert _find(rows, "coller2025", "Coller (2025) S7 Eq. (4) coefficient C_1 of rsb1, all")[0]["computed"] == \
         pytest.approx(c1_all, rel=1e-12)
-    assert _find(rows, "coller2025", "S7 Eq. (4) coefficient C_1 of rsb1, A2, A3")[0]["computed"] == \
+    assert _find(rows, "coller2025", "Coller (2025) S7 Eq. (4) coefficient C_1 of rsb1, A2, A3")[0]["computed"] == \
         pytest.approx(s_f + c1_all, rel=1e-12)
 
 
@@ -157,7 +157,7 @@ def test_paper_filter_and_unknown_key():
     only = reproduction_table("cossalter2010")
     assert {e.paper for e in only} == {"cossalter2010"}
     with pytest.raises(ParameterError, match="expected one of"):
-        reproduction_table("seed001")
+        reproduction_table("coller2025")
 
 
 def test_cli_reproduce_json(run_cli):

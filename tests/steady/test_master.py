@@ -1,4 +1,4 @@
-"""Seed 004 master curves: T - f1(0)/R and the steer less P cos(atan(a/g))/(R cos psi) collapse
+"""Karanam & Chatterjee (2011) master curves: T - f1(0)/R and the steer less P cos(atan(a/g))/(R cos psi) collapse
 onto one curve each of V^2/R; f1(0) from the trim equals the independent low-speed limits."""
 
 import json
@@ -15,7 +15,7 @@ from singletrack.steady.master import f1_zero, kinematic_steer, master_curves
 from singletrack.steady.trim import trim
 from singletrack.vehicles import CorneringVehicle, load_cornering_vehicle, load_vehicle
 
-RADII = [30.0, 40.0, 50.0, 75.0, 100.0]  # seed 004 Figs 7-8
+RADII = [30.0, 40.0, 50.0, 75.0, 100.0]  # Karanam & Chatterjee (2011) Figs 7-8
 LATERAL = np.linspace(0.5, 8.0, 16)
 
 
@@ -26,9 +26,9 @@ def tourer():
 
 
 def test_curves_collapse(tourer):
-    # seed 004 Eq. 3 and Eq. 18: the shift removes most of the radius dependence (here 85 %
+    # Karanam & Chatterjee (2011) Eq. 3 and Eq. 18: the shift removes most of the radius dependence (here 85 %
     # or more of the torque spread, 98 % below 2 m/s^2, and 88 % of the steer spread) up to
-    # 8 m/s^2; what remains grows with slip, as the seed says
+    # 8 m/s^2; what remains grows with slip, as the paper says
     _, ds = tourer
     assert (ds.status == "ok").all()
     assert (ds.torque_shifted_spread < 0.15 * ds.torque_spread).all()
@@ -38,7 +38,7 @@ def test_curves_collapse(tourer):
 
 
 def test_one_radius_predicts_another(tourer):
-    # the use seed 004 proposes: simulate one large radius, predict the others
+    # the use Karanam & Chatterjee (2011) proposes: simulate one large radius, predict the others
     v, ds = tourer
     master = ds.sel(radius=100.0)
     predicted = master.torque_shifted + ds.attrs["f1_zero"] / 30.0
@@ -57,7 +57,7 @@ def test_f1_zero_equals_the_linear_limit_for_any_bicycle():
 
 @pytest.mark.parametrize("rf,rr", [(0.0, 0.0), (0.03, 0.05)])
 def test_f1_zero_equals_the_corrected_eq13(rf, rr):
-    # front mass on the steer axis (A3): seed 004's Eq. 13 (sign corrected) and, with thick
+    # front mass on the steer axis (A3): Karanam & Chatterjee's (2011) Eq. 13 (sign corrected) and, with thick
     # tyres, its generalisation
     bike = apply_assumptions(load_vehicle("benchmark"), ["A3"])
     v = CorneringVehicle.from_benchmark(bike, rear_crown_radius=rr, front_crown_radius=rf)
@@ -65,7 +65,7 @@ def test_f1_zero_equals_the_corrected_eq13(rf, rr):
 
 
 def test_straight_line_limit_f0_zero_is_zero():
-    # f0(0) = 0: the shifted torque vanishes with the lateral acceleration (seed 004 sec. 3.2)
+    # f0(0) = 0: the shifted torque vanishes with the lateral acceleration (Karanam & Chatterjee (2011) sec. 3.2)
     ds = master_curves(load_cornering_vehicle("benchmark"), [50.0, 100.0], [0.01, 0.1, 1.0])
     t = np.abs(ds.torque_shifted.values)
     assert (t[:, 0] < t[:, 1] / 5).all() and (t[:, 1] < t[:, 2] / 5).all()

@@ -1,4 +1,4 @@
-"""Seed 000 handling ratios (Figs 13-14 model curves), their CSV and plot, the CLI verbs and the
+"""Cain & Perkins (2012) handling ratios (Figs 13-14 model curves), their CSV and plot, the CLI verbs and the
 report section: API, CLI --json and report give the same numbers."""
 
 from __future__ import annotations
@@ -263,7 +263,7 @@ def test_report_section_matches_api_and_cli(run_cli):
 
 def test_report_checks_are_the_tested_facts():
     """The checks table's numbers: the derived limits hold, inversion and symmetry to round-off,
-    the seed's slip statements and the sign reversal."""
+    the paper's slip statements and the sign reversal."""
     c = independent_checks()
     assert c["T/a_n vs -t F_zf l sin(eps)/u^2 at R = 1e4 m, max rel. diff"] < 1e-6
     assert c["T/a_n vs printed -t_c F_zf l sin(eps)/u^2, ratio (= 1/cos eps)"] == pytest.approx(

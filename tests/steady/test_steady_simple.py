@@ -1,8 +1,8 @@
-"""Seed 000's simple steady-turn model (singletrack.steady.simple): a hand-worked point, derived
-small-angle limits, symmetry, inversion of the modes, the seed's own statements (section 3 and
+"""Cain & Perkins's (2012) simple steady-turn model (singletrack.steady.simple): a hand-worked point, derived
+small-angle limits, symmetry, inversion of the modes, the paper's own statements (section 3 and
 the slip ranges of the Results and Discussion) and per-point statuses.
 
-Vehicle: the built-in ``mtb-instrumented`` (seed 000 section 2.1.1, Table 2) unless stated.
+Vehicle: the built-in ``mtb-instrumented`` (Cain & Perkins (2012) section 2.1.1, Table 2) unless stated.
 """
 
 from __future__ import annotations
@@ -28,7 +28,7 @@ MTB = load_steady_vehicle("mtb-instrumented")
 L, EPS, T, TC, G = MTB.wheelbase, MTB.steer_axis_tilt, MTB.trail, MTB.mechanical_trail, MTB.g
 FZF, FZR = MTB.loads()
 DEG = math.pi / 180
-#: Seed 000 section 2.2: the six course radii, m.
+#: Cain & Perkins (2012) section 2.2: the six course radii, m.
 SEED_RADII = np.array([9.14, 12.19, 18.29, 22.86, 27.43, 30.48])
 TYRES = ("idealized", "roland", "sharp")
 
@@ -91,8 +91,8 @@ def test_torque_ratio_first_order_formula():
 
 
 def test_torque_ratio_nearly_independent_of_radius():
-    """Seed 000 section 3: for a non-leaning rider the T/a_n curve "is independent of turn
-    radius". Over the seed's six radii and a_n <= 0.5 g it stays within 1 % of the R-free limit
+    """Cain & Perkins (2012) section 3: for a non-leaning rider the T/a_n curve "is independent of turn
+    radius". Over the paper's six radii and a_n <= 0.5 g it stays within 1 % of the R-free limit
     -t F_zf l sin(eps)/u^2, and is negative (a counter-steering torque) everywhere."""
     u = np.linspace(1.5, 9.0, 31)[None, :]
     R = SEED_RADII[:, None]
@@ -123,7 +123,7 @@ def test_steer_ratio_exact_and_limit():
 
 
 def test_fig13_sign_reversal_and_order():
-    """Seed 000 section 3 and Fig. 13, R = 12 m: leaning into the turn (phi_y = -3 deg) reverses
+    """Cain & Perkins (2012) section 3 and Fig. 13, R = 12 m: leaning into the turn (phi_y = -3 deg) reverses
     the steering torque (T/a_n > 0); a non-leaning rider needs a counter-steering torque
     (T/a_n < 0), growing in magnitude at lower speed; leaning out (+3 deg) is more negative.
     Checked for both subjects and all three tyre sets over 2-9 m/s."""
@@ -148,7 +148,7 @@ def test_fig13_sign_reversal_and_order():
 
 
 def test_fig13_curves_shift_with_radius():
-    """Seed 000 section 3: the curves "shift upward for more negative values of phi_y and larger
+    """Cain & Perkins (2012) section 3: the curves "shift upward for more negative values of phi_y and larger
     turn radii; ... downward for more positive values of phi_y and larger turn radii"."""
     u = np.linspace(2.0, 8.0, 13)[None, :]
     R = SEED_RADII[:, None]
@@ -159,7 +159,7 @@ def test_fig13_curves_shift_with_radius():
 
 
 def test_fig14_steer_ratio_insensitive_to_lean():
-    """Seed 000 Fig. 14: delta/a_n is positive and "virtually indistinguishable" for leaning and
+    """Cain & Perkins (2012) Fig. 14: delta/a_n is positive and "virtually indistinguishable" for leaning and
     non-leaning riders. At R = 12 m, phi_y = +-3 deg change it by under 5 %, while T/a_n changes
     by more than 100 %."""
     u = np.linspace(2.0, 9.0, 36)
@@ -172,11 +172,11 @@ def test_fig14_steer_ratio_insensitive_to_lean():
 
 
 def test_slip_ranges_at_the_seed_conditions():
-    """Seed 000 Results/Discussion: with Roland's tyres the slip angles reach "approximately
+    """Cain & Perkins (2012) Results/Discussion: with Roland's tyres the slip angles reach "approximately
     2.6 deg" (2.4 deg in the Discussion), the front-rear difference is at most 0.4 deg, and the
-    steer angle barely changes. The seed does not print its speeds; conditions here: its six radii
+    steer angle barely changes. The paper does not print its speeds; conditions here: its six radii
     (9.14-30.48 m), speeds 1.5-9 m/s limited to a_n <= 0.5 g (the level at which our Roland slips
-    reach the seed's 2.6 deg), rider leans phi_y from Table 3's range (-2.9 to 2.7 deg), both
+    reach the paper's 2.6 deg), rider leans phi_y from Table 3's range (-2.9 to 2.7 deg), both
     subjects. Ours: max slip 2.59 / 2.68 deg, max difference 0.42 / 0.45 deg, steer change
     <= 0.42 deg (of up to 6.9 deg) for subjects 1 / 2; Sharp's tyres slip less."""
     R = SEED_RADII[:, None, None]

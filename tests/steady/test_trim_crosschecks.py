@@ -83,7 +83,7 @@ def test_b_low_speed_large_radius_torque_tends_to_linear_zero_speed_relation():
 
 
 def test_b_karanam_chatterjee_eq13_sign_of_its_lean_term():
-    # With the front assembly's mass centre on the steer axis (assumption A3 of seed 001), the
+    # With the front assembly's mass centre on the steer axis (assumption A3 of Coller (2025)), the
     # trim, the linear benchmark and K&C's Eq. (13) should agree. They do only when the sign of
     # the lean term in Eq. (13)'s bracket is reversed. K&C's T is the moment of the ground's
     # contact force about the steer axis (the rider's torque is -T); their Eq. (8) leans the

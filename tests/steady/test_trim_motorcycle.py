@@ -1,5 +1,5 @@
 """The steady-cornering trim of a motorcycle (issue 5): the Sharp-Limebeer tourer's full
-26 x 13 map with its own tyres and with the MF-MC sets, seed 003's sign pattern and trends
+26 x 13 map with its own tyres and with the MF-MC sets, Cossalter et al.'s (2010) sign pattern and trends
 (section IV), braking and accelerating (section V), and closed-form load transfer."""
 
 import dataclasses
@@ -11,7 +11,7 @@ from singletrack.steady.maps import trim_map
 from singletrack.steady.trim import COMPONENTS, trim
 from singletrack.vehicles import derived_quantities, load_cornering_vehicle
 
-SPEEDS = np.linspace(5.0, 30.0, 26)  # seed 003 Figs 5-16: 5-30 m/s
+SPEEDS = np.linspace(5.0, 30.0, 26)  # Cossalter et al. (2010) Figs 5-16: 5-30 m/s
 LATERAL = np.linspace(0.0, 6.0, 13)  # and 0-6 m/s^2
 
 
@@ -22,7 +22,7 @@ def tourer_map(request):
 
 
 def test_full_map_converges_everywhere(tourer_map):
-    # the tourer's tyres carry every point of the seed's range (|F|/N stays below 1.2), so every
+    # the tourer's tyres carry every point of the paper's range (|F|/N stays below 1.2), so every
     # point must converge; the low-speed, high-a_y corner needs the continuation
     _, _, ds = tourer_map
     assert ds.status.shape == (26, 13)
@@ -35,7 +35,7 @@ def test_full_map_converges_everywhere(tourer_map):
 
 
 def test_left_turn_components_have_seed_003_signs(tourer_map):
-    # Seed 003 sec. IV (touring motorcycle, MF tyres): normal load N misaligning, lateral
+    # Cossalter et al. (2010) sec. IV (touring motorcycle, MF tyres): normal load N misaligning, lateral
     # force F aligning, the two nearly cancelling; rolling torque T_y, centrifugal C and
     # gyroscopic T_omega aligning; weight W misaligning. Our components are moments on the
     # front assembly about the steer axis, positive steering left, so in a left turn
@@ -52,12 +52,12 @@ def test_left_turn_components_have_seed_003_signs(tourer_map):
     assert (comp["W"] > 0).all()
     if tyre == "mf-mc":
         # with MF-MC's contact-patch twisting torque and the crown's longitudinal-force arm the
-        # remaining two signs of the seed hold too: yaw torque T_z and S misaligning
+        # remaining two signs of the paper hold too: yaw torque T_z and S misaligning
         assert (comp["T_z"] > 0).all() and (comp["S"] > 0).all()
 
 
 def test_torque_trend_with_own_tyres(tourer_map):
-    # Seed 003 Fig 5: the rider's torque is outward (negative for a left turn) only at low
+    # Cossalter et al. (2010) Fig 5: the rider's torque is outward (negative for a left turn) only at low
     # speed and then grows with speed and lateral acceleration.
     tyre, _, ds = tourer_map
     T = ds.steer_torque.isel(lateral_acceleration=slice(1, None)).values
@@ -66,19 +66,19 @@ def test_torque_trend_with_own_tyres(tourer_map):
         assert V[T < 0].max() < 15.0
         assert (T[SPEEDS >= 15] > 0).all()
         assert (np.diff(T[SPEEDS >= 10], axis=1) > 0).all()  # grows with a_y
-        # and with speed, except at 5 m/s and a_y >= 5 where the large steer angle (the seed's
+        # and with speed, except at 5 m/s and a_y >= 5 where the large steer angle (the paper's
         # "important changes at low speed and high lateral acceleration") lifts the torque
         assert (np.diff(T[(SPEEDS >= 6) & (SPEEDS <= 20)], axis=0) > 0).all()
     else:
         # With the MF-MC sets the twisting torque (T_z up to +30 N m) outweighs the rest: the
-        # rider pushes outward everywhere (documented in docs/steady.md, not the seed's trend).
+        # rider pushes outward everywhere (documented in docs/steady.md, not the paper's trend).
         assert (T < 0).all()
 
 
 def test_quoted_example_is_of_the_same_size():
-    # Seed 003: touring bike at 20 m/s and 4 m/s^2, N +42.3, F -51.8, total -9.5 N m. The
+    # Cossalter et al. (2010): touring bike at 20 m/s and 4 m/s^2, N +42.3, F -51.8, total -9.5 N m. The
     # vehicles differ (ours is Sharp & Limebeer's tourer), so only the size is compared: the
-    # two big components within 15 % of the seed's, their sum aligning.
+    # two big components within 15 % of the paper's, their sum aligning.
     r = trim(load_cornering_vehicle("sharp-limebeer-tourer", "mf-mc"), 20.0, lateral_acceleration=4.0,
              reference="mass-centre")  # fmt: skip
     assert r.status == "ok"
@@ -90,7 +90,7 @@ def test_quoted_example_is_of_the_same_size():
 
 @pytest.mark.parametrize("tyre", [None, "mf-mc"])
 def test_braking_changes_only_the_tyre_components(tyre):
-    # Seed 003 sec. V: braking (a_x = -6 m/s^2, equal longitudinal slip front and rear) makes the
+    # Cossalter et al. (2010) sec. V: braking (a_x = -6 m/s^2, equal longitudinal slip front and rear) makes the
     # torque more misaligning, mainly through the front braking force S; gyroscopic, centrifugal
     # and weight components hardly change. Both tyres' slip ratios are equal.
     vehicle = load_cornering_vehicle("sharp-limebeer-tourer", tyre)
@@ -147,7 +147,7 @@ def test_straight_line_load_transfer_with_wheel_spin_inertia():
 
 
 def test_seed_003_load_transfer_formula_in_a_turn():
-    # Seed 003 sec. V: with no aerodynamics and null steer, N_f = (b/w g - h/w a_x cos(atan(a_y
+    # Cossalter et al. (2010) sec. V: with no aerodynamics and null steer, N_f = (b/w g - h/w a_x cos(atan(a_y
     # / g))) M and F_f = a_y / g N_f. Our trim has a small steer; on a very large radius
     # (V = 60 m/s, a_y = 3, steer 0.05 deg) and without spin inertia it must agree closely.
     v = _no_spin_inertia(load_cornering_vehicle("benchmark"))

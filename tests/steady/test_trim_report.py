@@ -1,4 +1,4 @@
-"""The seed 003 report section, the API and the CLI give the same numbers (issue 5, item 6)."""
+"""The Cossalter et al. (2010) report section, the API and the CLI give the same numbers (issue 5, item 6)."""
 
 import json
 
@@ -11,7 +11,7 @@ from singletrack.vehicles import load_cornering_vehicle
 
 def test_quoted_example_rows_equal_api_and_cli(run_cli):
     rows = quoted_example_rows()
-    assert rows[0][2:4] == ["+42.3", "-51.8"]  # the seed's printed values, as printed
+    assert rows[0][2:4] == ["+42.3", "-51.8"]  # the paper's printed values, as printed
     q = QUOTED_EXAMPLE
     for row, tyre in zip(rows[1:], (None, "mf-mc"), strict=True):
         r = trim(load_cornering_vehicle(TOURER, tyre), q["speed"],

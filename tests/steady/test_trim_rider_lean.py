@@ -1,4 +1,4 @@
-"""The rider's upper body leaning on its own (issue 5, item 1; seed 000's rider lean in the
+"""The rider's upper body leaning on its own (issue 5, item 1; Cain & Perkins's (2012) rider lean in the
 full trim): the rear frame rolls so that the whole mass centre is balanced over the support
 line, in straight running and in a turn, checked against a closed form for point masses."""
 

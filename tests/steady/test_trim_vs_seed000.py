@@ -1,6 +1,6 @@
-"""Issue 5 (d): under seed 000's assumptions (knife-edge wheels, no front-assembly mass, no
+"""Issue 5 (d): under Cain & Perkins's (2012) assumptions (knife-edge wheels, no front-assembly mass, no
 gyroscopic terms, small steer, idealised tyres) the full trim reproduces the simple
-steady-turn model of seed 000 (singletrack.steady.simple), except for one first-order effect
+steady-turn model of Cain & Perkins (2012) (singletrack.steady.simple), except for one first-order effect
 the simple model leaves out, derived and tested here.
 
 The vehicle: the benchmark's total mass as one point mass at its mass centre on the rear
@@ -10,16 +10,16 @@ What the simple model leaves out. Steering by delta about the tilted axis moves 
 contact sideways relative to the rear frame by t_c delta (t_c = c cos(eps), the normal trail).
 The support line (the line through both contacts) turns, and under the mass centre (at x_T
 from the rear contact, height h) it moves sideways by t_c delta x_T / w. In equilibrium the
-mass centre's roll over the support line is atan(a_n / g) (seed 000 Eq. 7); the rear frame's
+mass centre's roll over the support line is atan(a_n / g) (Cain & Perkins (2012) Eq. 7); the rear frame's
 roll is therefore smaller by
 
     d_phi = t_c x_T delta / (w h)       (first order in delta).
 
-Seed 000 uses the frame roll in Eq. 7 and Eq. 9 (the front camber), so its front camber is too
+Cain & Perkins (2012) uses the frame roll in Eq. 7 and Eq. 9 (the front camber), so its front camber is too
 large by d_phi, and its torque (Eq. 17), which is itself first order in delta
 (T ~ -t_c F_zf delta sin(eps)), too large by the factor
 
-    T_trim / T_seed000 -> 1 - t_c x_T / (w h sin(eps))      (R -> infinity),
+    T_trim / T_cain2012 -> 1 - t_c x_T / (w h sin(eps))      (R -> infinity),
 
 -9.6 % for the benchmark's geometry. Eq. 17 itself holds on the trim's own state.
 """
@@ -69,7 +69,7 @@ def both(radius):
 def test_loads_forces_and_steer_agree(radius):
     t, s = both(radius)
     front, rear = t.tyres["front"], t.tyres["rear"]
-    # seed 000 keeps the static loads; the trim's shift by O(delta (delta + phi))
+    # Cain & Perkins (2012) keeps the static loads; the trim's shift by O(delta (delta + phi))
     tol = 2 * np.abs(s.steer) * (np.abs(s.steer) + np.abs(s.roll)) + 1e-9
     close(front["N"], s.front_normal_load, tol)
     close(rear["N"], s.rear_normal_load, tol)

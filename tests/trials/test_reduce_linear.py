@@ -14,10 +14,10 @@ import pandas as pd
 import pytest
 
 from singletrack.trials import (
+    cain2012_protocol,
     process_folder,
     read_trial,
     reduce_signals,
-    seed000_protocol,
     synthetic_trial,
     write_trial,
 )
@@ -38,7 +38,7 @@ COLUMNS = ["trial", "subject", "lean_condition", "speed_condition", "direction",
            "forward_acceleration", "steer_std", "steady", "reason"]  # fmt: skip
 NUMBERS = ["nominal_radius", "start", "end", "speed", "yaw_rate", "radius", "lateral_acceleration",
            "roll", "steer", "steer_measured", "steer_torque", "forward_acceleration", "steer_std"]
-PROTOCOL = seed000_protocol()
+PROTOCOL = cain2012_protocol()
 
 
 # --- the reference: the reduction as it was (commit 3c42ab4), verbatim but for its name -------

@@ -1,4 +1,4 @@
-"""Instrumented-bicycle trials (seed 000 sections 2.1-2.3 and 2.5; docs/
+"""Instrumented-bicycle trials (Cain & Perkins (2012) sections 2.1-2.3 and 2.5; docs/
 trial-format.md): the format's validation, the data reduction against synthetic trials whose
 truth is known (an end-to-end, independent check), and the batch behaviour."""
 
@@ -10,18 +10,18 @@ import pytest
 
 from singletrack.errors import DataFormatError
 from singletrack.trials import (
+    cain2012_protocol,
     find_trials,
     process_folder,
     process_trials,
     read_trial,
     reduce_signals,
-    seed000_protocol,
     synthetic_trial,
     write_trial,
 )
 from singletrack.trials.reduce import speed_from_pulses
 
-PROTOCOL = seed000_protocol()
+PROTOCOL = cain2012_protocol()
 
 
 @pytest.mark.parametrize("k", [0, 13, 26, 40, 53])
@@ -49,7 +49,7 @@ def test_reduction_recovers_the_synthetic_truth(k, noise):
 
 def test_rider_lean_and_fits_recovered_by_the_batch():
     # generated with Roland's tyres: comparing with Roland's tyres must give slope 1, R^2 1,
-    # and seed 000 Table 3's phi_y (the protocol's leans); the idealised tyres differ a little
+    # and Cain & Perkins (2012) Table 3's phi_y (the protocol's leans); the idealised tyres differ a little
     trials = []
     for k, (meta, u, lean) in enumerate(PROTOCOL):
         signals, _ = synthetic_trial(meta, u, lean, noise=0.0, tyres="roland", seed=k)
@@ -57,7 +57,7 @@ def test_rider_lean_and_fits_recovered_by_the_batch():
     res = process_trials(trials, tyres=("roland", "idealized"))
     assert res.problems == [] and res.trials == 54
     t3 = res.table3[res.table3.subject == "1"].set_index("lean_condition")
-    assert set(res.table3.subject) == {"1", "all"}  # with the pooled row of seed 000 Table 3
+    assert set(res.table3.subject) == {"1", "all"}  # with the pooled row of Cain & Perkins (2012) Table 3
     roland = res.predictions.groupby("lean_condition")["rider_lean_roland"].mean().map(math.degrees)
     for lean, expected in (("into", -2.4), ("normal", -0.3), ("out", 2.0)):
         assert roland[lean] == pytest.approx(expected, abs=0.01)
@@ -237,7 +237,7 @@ def test_duplicate_ids_in_memory_are_reported():
 
 
 def test_nominal_or_measured_radius_and_the_roll_fit():
-    # seed 000 section 2.5 gives the model the nominal radius; the measured one (from the
+    # Cain & Perkins (2012) section 2.5 gives the model the nominal radius; the measured one (from the
     # front-wheel speed, about sqrt(R^2 + l^2)) is an option; Table 4's roll rows are fitted
     trials = []
     for k in range(0, 54, 4):  # every lean condition and radius

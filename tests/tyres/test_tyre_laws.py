@@ -1,4 +1,4 @@
-"""Tyre laws (singletrack.tyres): seed 000 Table 1 (idealised, Roland, Sharp), user linear laws,
+"""Tyre laws (singletrack.tyres): Cain & Perkins (2012) Table 1 (idealised, Roland, Sharp), user linear laws,
 the inverse used by the steady model and its per-point reasons."""
 
 from __future__ import annotations
@@ -21,11 +21,11 @@ from singletrack.tyres import (
     tyre_pair,
 )
 
-LOADS = np.array([267.0, 311.0, 508.0, 556.0])  # seed 000 Table 2
+LOADS = np.array([267.0, 311.0, 508.0, 556.0])  # Cain & Perkins (2012) Table 2
 
 
 def test_table1_roland():
-    """Seed 000 Table 1: C_Falpha = F_z (1 - 4.88e-4 F_z) x 12.9, C_Fgamma = ... x 0.186 (N/rad).
+    """Cain & Perkins (2012) Table 1: C_Falpha = F_z (1 - 4.88e-4 F_z) x 12.9, C_Fgamma = ... x 0.186 (N/rad).
     By hand at 267 N: 267 x 0.869704 x 12.9 = 2995.52 N/rad."""
     tyre = Linear.roland()
     scale = LOADS * (1 - 4.88e-4 * LOADS)
@@ -36,14 +36,14 @@ def test_table1_roland():
 
 
 def test_table1_sharp():
-    """Seed 000 Table 1: C_Falpha = 14.325 F_z, C_Fgamma = 1 x F_z."""
+    """Cain & Perkins (2012) Table 1: C_Falpha = 14.325 F_z, C_Fgamma = 1 x F_z."""
     tyre = Linear.sharp()
     np.testing.assert_allclose(tyre.cornering_stiffness(LOADS), 14.325 * LOADS, rtol=1e-15)
     np.testing.assert_allclose(tyre.camber_stiffness(LOADS), LOADS, rtol=1e-15)
 
 
 def test_idealized_tyre():
-    """Seed 000 Table 1 (printed "8", meaning infinity): C_Falpha = inf, C_Fgamma = 0; any force
+    """Cain & Perkins (2012) Table 1 (printed "8", meaning infinity): C_Falpha = inf, C_Fgamma = 0; any force
     at zero slip; its force is not a function of slip."""
     tyre = Idealized()
     assert np.all(np.isinf(tyre.cornering_stiffness(LOADS)))

@@ -1,5 +1,5 @@
 """Front-end geometry (singletrack.vehicles.geometry): trail, fork offset, mechanical trail, and
-the steer kinematics of seed 000 Eqs 9 and 14, against drawn cases and an explicit rotation."""
+the steer kinematics of Cain & Perkins (2012) Eqs 9 and 14, against drawn cases and an explicit rotation."""
 
 from __future__ import annotations
 
@@ -18,7 +18,7 @@ DEG = math.pi / 180
 
 
 def _drawn_trail(r_f: float, eps: float, offset: float) -> tuple[float, float]:
-    """The construction of seed 000 Fig. 9 with vectors: contact at the origin, x forward, z up,
+    """The construction of Cain & Perkins (2012) Fig. 9 with vectors: contact at the origin, x forward, z up,
     axle at (0, r_f); the steer axis passes the axle at the offset, tilted back by eps. Returns
     (trail, mechanical trail): where the axis meets the ground, and the contact's distance from
     the axis line."""
@@ -78,8 +78,8 @@ def test_round_trips(r_f, eps, t):
     assert geo.steer_axis_tilt_from_head_angle(head) == pytest.approx(eps, abs=1e-15)
 
 
-def test_seed000_bicycle_and_the_printed_eq15():
-    """Seed 000 section 2.1.1: head angle 72 deg (eps = 18 deg), trail 58 mm, 26 in (660.4 mm)
+def test_cain2012_bicycle_and_the_printed_eq15():
+    """Cain & Perkins (2012) section 2.1.1: head angle 72 deg (eps = 18 deg), trail 58 mm, 26 in (660.4 mm)
     wheels. Our fork offset is 46.9 mm, a normal mountain-bike offset. The printed Eq. 15,
     t = (r_f cos(pi - eps) - l_R)/sin(pi - eps), gives a negative trail for that bicycle; with the
     head angle pi/2 - eps in place of pi - eps it is our formula."""
@@ -109,7 +109,7 @@ def _rotated_front_wheel(delta: float, phi: float, eps: float) -> tuple[float, f
     """Exact camber and ground steer by explicit rotations (scipy): x forward, y toward the
     turn centre, z up; the front wheel's spin axis (y) turned by delta about the steer axis
     (-sin eps, 0, cos eps), then the whole bicycle rolled by phi toward +y (a rotation of -phi
-    about x). Pitch is neglected, as in seed 000."""
+    about x). Pitch is neglected, as in Cain & Perkins (2012)."""
     axis = np.array([-math.sin(eps), 0.0, math.cos(eps)])
     spin = (
         Rotation.from_rotvec(-phi * np.array([1.0, 0, 0])) * Rotation.from_rotvec(delta * axis)
@@ -147,7 +147,7 @@ def test_small_angle_forms_error_orders():
     """Eqs 9 and 14 (small steer) against the exact forms: Eq. 14's error is O(delta^3) (both
     sin(delta) ~ delta and cos(delta) ~ 1 enter only at relative order delta^2), so the gap
     shrinks ~1000-fold when delta shrinks 10-fold; Eq. 9's is O(delta^2) (the dropped
-    -delta^2/2 sin(phi) term), ~100-fold. At seed 000's bound delta = 10 deg the ground steer
+    -delta^2/2 sin(phi) term), ~100-fold. At Cain & Perkins's (2012) bound delta = 10 deg the ground steer
     angle differs by under 1.5 % (phi = 0-40 deg, eps = 18 deg) and the camber by the dropped
     terms (up to 0.78 deg at phi = 40 deg).
     """

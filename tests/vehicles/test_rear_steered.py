@@ -1,5 +1,5 @@
-"""The rear-steered bicycles rsb1 and ezrsb, built from the benchmark as seed 001 describes
-them (S7 Table 1: beta = 1.09 m, alpha = 0.61 beta, d = 0.025 m; Fig 16: beta = 0.62 m,
+"""The rear-steered bicycles rsb1 and ezrsb, built from the benchmark as Coller (2025) describes
+them (Coller (2025) S7 Table 1: beta = 1.09 m, alpha = 0.61 beta, d = 0.025 m; Fig 16: beta = 0.62 m,
 alpha = 0.2 beta)."""
 
 from __future__ import annotations
@@ -52,7 +52,7 @@ def test_library_toml_equals_the_construction(name):
     ("name", "wheelbase", "fraction"), [("rsb1", 1.09, 0.61), ("ezrsb", 0.62, 0.2)]
 )
 def test_geometry_as_seed_001(name, wheelbase, fraction):
-    """Seed 001: S7 Table 1 caption (rsb1: beta = 1.09 m, alpha = 0.61 beta, d = 0.025 m) and Fig
+    """Coller (2025): S7 Table 1 caption (rsb1: beta = 1.09 m, alpha = 0.61 beta, d = 0.025 m) and Fig
     16 (ezrsb: beta = 0.62 m, alpha = 0.2 beta). alpha is the benchmark's x_T (the unsteered
     wheel is the benchmark's rear wheel), rounded to the millimetre (rear_steered.py choice 4)."""
     bike = load_vehicle(name)
@@ -66,7 +66,7 @@ def test_geometry_as_seed_001(name, wheelbase, fraction):
 
 @pytest.mark.parametrize("name", ["rsb1", "ezrsb"])
 def test_pendulum_terms_are_the_benchmarks(name):
-    """Seed 001 S7 Table 1: I_c1 and m h "have the same value" as the benchmark's: ITxx and
+    """Coller (2025) S7 Table 1: I_c1 and m h "have the same value" as the benchmark's: ITxx and
     mT zT are unchanged by the construction (rear frame moved horizontally only)."""
     b, r = derived_quantities(load_vehicle("benchmark")), derived_quantities(load_vehicle(name))
     assert float(r["ITxx"]) == pytest.approx(float(b["ITxx"]), rel=1e-12)
@@ -76,7 +76,7 @@ def test_pendulum_terms_are_the_benchmarks(name):
 
 @pytest.mark.parametrize(("name", "published"), [("rsb1", 2.1), ("ezrsb", 0.4)])
 def test_crossover_speed_seed_001(name, published):
-    """Seed 001 Eq. (23): v_cr = alpha sqrt(m g h / I_c1), with alpha = x_T; the text gives
+    """Coller (2025) Eq. (23): v_cr = alpha sqrt(m g h / I_c1), with alpha = x_T; the text gives
     "approximately 2.1 m/s" for RSB1 and "approximately 0.4 m/s" for EZRSB (Fig 16)."""
     d = derived_quantities(load_vehicle(name))
     g = load_vehicle(name)["g"]

@@ -1,4 +1,4 @@
-"""SteadyVehicle: the built-in mtb-instrumented (seed 000 section 2.1.1, Table 2), conversion of
+"""SteadyVehicle: the built-in mtb-instrumented (Cain & Perkins (2012) section 2.1.1, Table 2), conversion of
 benchmark bicycles, the steady TOML format and its errors, and the two-kind library."""
 
 from __future__ import annotations
@@ -54,7 +54,7 @@ def _write(tmp_path: Path, text: str, name: str = "bike.toml") -> Path:
 
 
 def test_mtb_instrumented_is_the_seed_bicycle():
-    """Seed 000 section 2.1.1: head angle 72 deg, trail 58 mm, wheelbase 1.047 m, 660.4 mm
+    """Cain & Perkins (2012) section 2.1.1: head angle 72 deg, trail 58 mm, wheelbase 1.047 m, 660.4 mm
     (26 in) tyres; Table 2: subject 1 267 N front / 508 N rear (default), subject 2 311 / 556 N."""
     v = load_steady_vehicle("mtb-instrumented")
     assert math.degrees(v.head_angle) == pytest.approx(72.0, abs=1e-12)

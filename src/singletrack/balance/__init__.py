@@ -1,1 +1,1 @@
-"""Balance and control of front- and rear-steered bicycles (seed 001)."""
+"""Balance and control of front- and rear-steered bicycles (Coller (2025))."""

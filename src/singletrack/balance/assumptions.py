@@ -1,4 +1,4 @@
-"""Seed 001 S7: the simplifying assumptions A1-A4 as transformations of a parameter set, the
+"""Coller (2025) S7: the simplifying assumptions A1-A4 as transformations of a parameter set, the
 validation-model coefficients under each set of them (Table 1), and the uprighting moment.
 
 Each assumption changes the benchmark parameters, and the coefficients then follow from the
@@ -13,8 +13,8 @@ A4  lumped pendulum: all mass joins the rear frame at the total mass centre, wit
     wheels become massless and without diametral inertia, as the carriage of the simplified model
     is (the wheels' spin inertias are kept: removing them is A1).
 
-The uprighting moment is the right side of S7 Eq. (4), M_delta delta'' - g K_0 delta - v C_1
-delta' + v^2 K_2 delta, total and term by term (S7 Figs 3B, 4A, 4B).
+The uprighting moment is the right side of Coller (2025) S7 Eq. (4), M_delta delta'' - g K_0 delta - v C_1
+delta' + v^2 K_2 delta, total and term by term (Coller (2025) S7 Figs 3B, 4A, 4B).
 """
 
 from __future__ import annotations
@@ -39,7 +39,7 @@ __all__ = [
     "uprighting_moment",
 ]
 
-#: Table 1 of seed 001 S7 (RSB1; "None", "A4 Only", "A3, & A4", "A2, A3, & A4", "All"):
+#: Table 1 of Coller (2025) S7 (RSB1; "None", "A4 Only", "A3, & A4", "A2, A3, & A4", "All"):
 #: I_c1, mh, M_delta, K_0, C_1, K_2.
 S7_TABLE1: dict[str, tuple[float, ...]] = {
     "None": (80.82, 80.95, 1.384, 1.564, 51.48, 71.68),
@@ -61,7 +61,7 @@ _COEFFICIENTS = ("I_c1", "mh", "M_delta", "K_0", "C_1", "K_2")
 def apply_assumptions(
     vehicle: BenchmarkParameters, assumptions: Iterable[str]
 ) -> BenchmarkParameters:
-    """The parameter set with seed 001's assumptions applied (in the order A2, A3, A4, A1).
+    """The parameter set with Coller's (2025) assumptions applied (in the order A2, A3, A4, A1).
 
     Examples
     --------
@@ -114,7 +114,7 @@ def apply_assumptions(
     return BenchmarkParameters(
         values=p,
         name=f"{vehicle.name}[{tag}]",
-        description=f"{vehicle.name} under seed 001 assumptions {tag}",
+        description=f"{vehicle.name} under Coller (2025) assumptions {tag}",
         source=f"{vehicle.source} with assumptions {tag}",
         waived=("point_bodies", "triangle_inequality"),
     )
@@ -122,7 +122,7 @@ def apply_assumptions(
 
 @dataclasses.dataclass(frozen=True)
 class AssumptionRow:
-    """One row of S7 Table 1: our coefficients and the printed ones."""
+    """One row of Coller (2025) S7 Table 1: our coefficients and the printed ones."""
 
     row: str
     assumptions: tuple[str, ...]
@@ -132,7 +132,7 @@ class AssumptionRow:
 
 
 def assumption_table(vehicle: BenchmarkParameters) -> list[AssumptionRow]:
-    """S7 Table 1 for ``vehicle`` (rear-steered validation model) with the printed values."""
+    """Coller (2025) S7 Table 1 for ``vehicle`` (rear-steered validation model) with the printed values."""
     rows = []
     for row, assumptions in ASSUMPTION_ROWS.items():
         model = validation_model(apply_assumptions(vehicle, assumptions), steering="rear")
@@ -148,7 +148,7 @@ def assumption_table(vehicle: BenchmarkParameters) -> list[AssumptionRow]:
 def uprighting_moment(
     model: ValidationModel, speed: float, delta: Any, delta_dot: Any, delta_ddot: Any
 ) -> dict[str, np.ndarray]:
-    """The right side of S7 Eq. (4) for a steer history, total and term by term (N m).
+    """The right side of Coller (2025) S7 Eq. (4) for a steer history, total and term by term (N m).
 
     Terms: ``inertial`` M_delta delta'', ``static`` -g K_0 delta, ``swing`` -v C_1 delta'
     (swing-out for the rear-steered bike), ``centripetal`` v^2 K_2 delta, and ``total``.

@@ -1,11 +1,11 @@
-"""Seed 001's pendulum-on-carriage models of front- and rear-steered bicycles (Eqs 3-16).
+"""Coller's (2025) pendulum-on-carriage models of front- and rear-steered bicycles (Eqs 3-16).
 
 A pendulum (mass m, mass centre h above the lean axis, inertia I_c1 about it) rides on a carriage
 whose unsteered wheel u moves at constant speed v; the steered wheel s is a wheelbase beta away
 along the lean axis, ahead of u (front-steered) or behind it (rear-steered), and turns about a
 vertical axis with no trail. Point c lies on the lean axis below the mass centre, alpha from u.
 
-Axes (seed 001 Figs 4-6): e1 along the lean axis in the direction of travel, e2 to the left, e3
+Axes (Coller (2025) Figs 4-6): e1 along the lean axis in the direction of travel, e2 to the left, e3
 up; ground-fixed X, Y with the same orientation at t = 0. Positive steer delta turns left for
 both carriages; positive lean theta is to the right (theta < 0 leans left). The heading psi is
 positive counter-clockwise from above, psi' = v tan(delta)/beta (Eq. 7) for both carriages.
@@ -73,14 +73,14 @@ class PendulumCarriage:
 
     @property
     def crossover_speed(self) -> float:
-        """v_cr = alpha sqrt(m g h / I_c1) (seed 001 Eq. 23), m/s."""
+        """v_cr = alpha sqrt(m g h / I_c1) (Coller (2025) Eq. 23), m/s."""
         return self.alpha * self.pole
 
     @classmethod
     def from_benchmark(cls, vehicle: BenchmarkParameters) -> PendulumCarriage:
         """The simplified model of a benchmark bicycle: m = mT, h = -zT, I_c1 = ITxx,
         alpha = xT (from the benchmark rear wheel, which is the unsteered one whichever way the
-        bicycle runs), beta = w (seed 001 S7)."""
+        bicycle runs), beta = w (Coller (2025) S7)."""
         d = derived_quantities(vehicle)
         return cls(
             m=float(d["mT"]),
@@ -96,24 +96,24 @@ class PendulumCarriage:
         return dataclasses.replace(self, **changes)
 
 
-#: Seed 001 Fig 15: RSB1 (beta 1.09 m, alpha/beta 0.61) with m, h, I_c1 from the benchmark.
+#: Coller (2025) Fig 15: RSB1 (beta 1.09 m, alpha/beta 0.61) with m, h, I_c1 from the benchmark.
 PAPER_RSB1 = PendulumCarriage(
-    m=94.0, h=0.861, I_c1=80.8, alpha=0.61 * 1.09, beta=1.09, name="RSB1 (seed 001 Fig 15)"
+    m=94.0, h=0.861, I_c1=80.8, alpha=0.61 * 1.09, beta=1.09, name="RSB1 (Coller (2025) Fig 15)"
 )
-#: Seed 001 Fig 16-17: EZRSB (beta 0.62 m, alpha = 0.2 beta), other parameters as RSB1.
+#: Coller (2025) Fig 16-17: EZRSB (beta 0.62 m, alpha = 0.2 beta), other parameters as RSB1.
 PAPER_EZRSB = PendulumCarriage(
-    m=94.0, h=0.861, I_c1=80.8, alpha=0.2 * 0.62, beta=0.62, name="EZRSB (seed 001 Fig 16)"
+    m=94.0, h=0.861, I_c1=80.8, alpha=0.2 * 0.62, beta=0.62, name="EZRSB (Coller (2025) Fig 16)"
 )
-#: Seed 001 Fig 15 dashed curve: a typical front-steered bike, alpha/beta = 0.34 (beta 1.09 m
+#: Coller (2025) Fig 15 dashed curve: a typical front-steered bike, alpha/beta = 0.34 (beta 1.09 m
 #: assumed: the caption changes only alpha/beta).
 PAPER_FRONT = PendulumCarriage(
-    m=94.0, h=0.861, I_c1=80.8, alpha=0.34 * 1.09, beta=1.09, name="front-steered (seed 001 Fig 15)"
+    m=94.0, h=0.861, I_c1=80.8, alpha=0.34 * 1.09, beta=1.09, name="front-steered (Coller (2025) Fig 15)"
 )
 
 
 @dataclasses.dataclass(frozen=True)
 class LogisticSteer:
-    """delta(t) = A / (1 + exp(-k t)) (seed 001 Eq. 14); A = 30 deg and k = 8.79 1/s give a
+    """delta(t) = A / (1 + exp(-k t)) (Coller (2025) Eq. 14); A = 30 deg and k = 8.79 1/s give a
     10-90 % rise time of 2 ln(9)/k = 0.49997 s."""
 
     amplitude: float = np.pi / 6
@@ -138,7 +138,7 @@ class LogisticSteer:
 def lateral_acceleration(
     v: Any, delta: Any, delta_dot: Any, alpha: Any, beta: float, steering: Steering
 ) -> dict[str, np.ndarray]:
-    """Acceleration of a lean-axis point alpha from u, in carriage axes (seed 001 Eqs 10-11).
+    """Acceleration of a lean-axis point alpha from u, in carriage axes (Coller (2025) Eqs 10-11).
 
     Returns ``longitudinal`` (e1), ``lateral`` (e2) and the lateral split into ``centripetal``
     (v^2 tan(delta)/beta) and ``swing`` (+- alpha v delta_dot / (beta cos^2 delta): swing-in for
@@ -219,7 +219,7 @@ def carriage_paths(
     steer: Callable[[np.ndarray], np.ndarray] | None = None,
     steer_rate: Callable[[np.ndarray], np.ndarray] | None = None,
 ) -> CarriagePaths:
-    """Integrate the nonlinear carriage kinematics for a steer history (seed 001 Figs 7-10).
+    """Integrate the nonlinear carriage kinematics for a steer history (Coller (2025) Figs 7-10).
 
     Point u moves at ``speed`` along the heading psi, psi' = v tan(delta)/beta; s and c sit
     beta and alpha along the lean axis ahead of u (front-steered) or behind it (rear-steered).

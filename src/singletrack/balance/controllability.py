@@ -1,4 +1,4 @@
-"""State space, controllability, stabilisability and balance authority (seed 001 Eqs 17-24).
+"""State space, controllability, stabilisability and balance authority (Coller (2025) Eqs 17-24).
 
 Simplified model (pendulum on carriage, steer rate u = delta' input), x = [theta, omega, delta]::
 
@@ -11,14 +11,14 @@ axis and gives A~ = [[0, 1, 0], [p^2, 0, 0], [0, 0, 0]] with B~ = [v^2/(g beta),
 (beta I_c1), 1] (Eq. 22). With eigenvectors v+ = [1, p, 0], v- = [-1, p, 0], v0 = [0, 0, 1],
 B~ = b_u v+ + b_s v- + b_delta v0; the balance authority b_u is Eq. (24).
 
-The full validation model (seed 001 Eq. 2 / S7 Eq. 4) has the same structure after one more
+The full validation model (Coller (2025) Eq. 2 / S7 Eq. 4) has the same structure after one more
 change of variable, xi = theta - (M_delta / I_c1) delta, which removes the delta'' term::
 
     I_c1 xi'' - m g h xi = k(v) delta -+ v C_1 delta',   k = v^2 K_2 - g K_0 + m g h M_delta / I_c1
 
 so that B~ = [k / (m g h), -+ v C_1 / I_c1, 1] and b_u = (k/(m g h) -+ v C_1/(I_c1 p)) / 2, which
 is Eq. (24) exactly when M_delta = K_0 = 0, C_1 = m h alpha / beta and K_2 = m h / beta
-(assumptions A1-A4). Signs: the upper sign is the rear-steered bike, as in S7 Eq. (4).
+(assumptions A1-A4). Signs: the upper sign is the rear-steered bike, as in Coller (2025) S7 Eq. (4).
 """
 
 from __future__ import annotations
@@ -262,7 +262,7 @@ def _quadratic_roots(a: float, b: float, c: float) -> list[float]:
 def balance_analysis(
     model: PendulumCarriage | ValidationModel, speeds: Any, steering: Steering | None = None
 ) -> BalanceAnalysis:
-    """Everything seed 001 asks of the balance of a bicycle, at each speed.
+    """Everything Coller (2025) asks of the balance of a bicycle, at each speed.
 
     ``model`` is the simplified pendulum-carriage (give ``steering``) or a validation model
     (its own steering). Speeds are travel speeds (>= 0). ``crossover_speeds`` are the positive

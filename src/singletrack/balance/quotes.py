@@ -1,4 +1,4 @@
-"""Every number seed 001 quotes about crossover speed, balance authority and z/p, recomputed
+"""Every number Coller (2025) quotes about crossover speed, balance authority and z/p, recomputed
 from its own Eq. (23)-(24) with its own parameters (Fig 15 caption: m = 94 kg, h = 0.861 m,
 g = 9.81, I_c1 = 80.8 kg m^2; RSB1 beta 1.09 m, alpha/beta 0.61; EZRSB beta 0.62 m,
 alpha/beta 0.2)."""
@@ -12,7 +12,7 @@ from scipy.optimize import brentq
 from singletrack.balance.carriage import PAPER_EZRSB, PAPER_RSB1, PendulumCarriage
 from singletrack.balance.controllability import balance_authority
 
-__all__ = ["Quote", "seed001_quotes", "speed_of_largest_authority_below_crossover"]
+__all__ = ["Quote", "coller2025_quotes", "speed_of_largest_authority_below_crossover"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -34,8 +34,8 @@ def _b(c: PendulumCarriage, v: float) -> float:
     return float(balance_authority(c, v, "rear"))
 
 
-def seed001_quotes() -> list[Quote]:
-    """The quotes, in the order the seed gives them."""
+def coller2025_quotes() -> list[Quote]:
+    """The quotes, in the order the paper gives them."""
     r, e = PAPER_RSB1, PAPER_EZRSB
     vr, ve = r.crossover_speed, e.crossover_speed
     v_b006 = brentq(lambda v: _b(r, v) - 0.06, vr, 10 * vr)
@@ -56,7 +56,7 @@ def seed001_quotes() -> list[Quote]:
             0.05,
         ),
         Quote("EZRSB b_u at 1.1 m/s 'approximately 0.06'", 0.06, _b(e, 1.1), 0.005),
-        # the seed divides by its rounded 0.4 m/s: 1.1 / 0.4 = 2.75
+        # the paper divides by its rounded 0.4 m/s: 1.1 / 0.4 = 2.75
         Quote(
             "EZRSB: 1.1 m/s 'about 2.75 times larger than the crossover speed'",
             2.75,
@@ -67,7 +67,7 @@ def seed001_quotes() -> list[Quote]:
         Quote("EZRSB at 2.1 m/s: z/p = 5.25", 5.25, 2.1 / ve, 0.005),
         Quote("EZRSB at 2.1 m/s: b_u 'about 0.41'", 0.41, _b(e, 2.1), 0.005),
         Quote("RSB1 speed for b_u = 0.06: 2.6 m/s", 2.6, v_b006, 0.05, "m/s"),
-        # z/p = v / v_cr for the simplified rear model; the seed used v_cr = 2.1: 5.775
+        # z/p = v / v_cr for the simplified rear model; the paper used v_cr = 2.1: 5.775
         Quote("RSB1 speed for z/p = 2.75: 5.8 m/s", 5.8, 2.75 * vr, 0.05, "m/s"),
         Quote("RSB1 at 1.6 m/s: |b_u| = 0.04", 0.04, abs(_b(r, 1.6)), 0.005),
         Quote("RSB1 at 1.6 m/s: p/z = 1.3", 1.3, r.pole * r.alpha / 1.6, 0.05),

@@ -1,11 +1,11 @@
-"""Riding the rear-steered bike: closed-loop simulations of seed 001's strategies.
+"""Riding the rear-steered bike: closed-loop simulations of Coller's (2025) strategies.
 
-The plant is the nonlinear pendulum on its carriage (seed 001 Eq. 3 with the exact lateral
-acceleration of Eq. 10/11; the small (I_c2 - I_c3) psi'^2 term is left out, as the seed does
+The plant is the nonlinear pendulum on its carriage (Coller (2025) Eq. 3 with the exact lateral
+acceleration of Eq. 10/11; the small (I_c2 - I_c3) psi'^2 term is left out, as the paper does
 when it linearises), driven by the steer *rate* u = delta' that the rider commands, clipped to a
 handlebar-rate limit. The rider is a state-feedback law u = -K [theta~, omega, delta] designed by
 LQR (python-control ``lqr``) on the linear model of Eq. (21)-(22) at a *design* speed and then
-ridden at the *actual* speed. Strategies (seed 001, "Strategies for riding"):
+ridden at the *actual* speed. Strategies (Coller (2025), "Strategies for riding"):
 
 * ride fast: design above the crossover speed (the usual "steer into the lean"); it balances
   EZRSB, whose crossover is 0.39 m/s, but applied to RSB1 at a speed the rider can reach

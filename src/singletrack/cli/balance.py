@@ -258,11 +258,11 @@ def register(app: typer.Typer) -> None:
 
         from singletrack.balance.carriage import PAPER_RSB1
         from singletrack.balance.quotes import (
-            seed001_quotes,
+            coller2025_quotes,
             speed_of_largest_authority_below_crossover,
         )
 
-        qs = seed001_quotes()
+        qs = coller2025_quotes()
         v_best = speed_of_largest_authority_below_crossover(PAPER_RSB1)
         if as_json:
             emit_json({"quotes": [{"text": q.text, "printed": q.printed, "computed": q.computed,

@@ -114,7 +114,7 @@ def register(app: typer.Typer) -> None:
         from singletrack.errors import ParameterError
         from singletrack.files import atomic_folder, check_name
         from singletrack.trials.format import write_trial
-        from singletrack.trials.synthetic import seed000_protocol, synthetic_trial
+        from singletrack.trials.synthetic import cain2012_protocol, synthetic_trial
 
         if signal_format not in ("csv", "parquet"):
             raise ParameterError(f"--format {signal_format!r}: expected csv or parquet")
@@ -131,7 +131,7 @@ def register(app: typer.Typer) -> None:
             if other:
                 raise ParameterError(f"{out_dir}: holds {other[0]!r}, not a trial file: expected "
                                      "a new folder or one holding only trials (it is replaced)")
-        protocol = seed000_protocol(subject, (front_load, rear_load))
+        protocol = cain2012_protocol(subject, (front_load, rear_load))
         with atomic_folder(out_dir) as tmp:
             for k, (meta, u, lean) in enumerate(protocol):
                 signals, _ = synthetic_trial(meta, u, lean, noise=noise, tyres=tyre, seed=k)

@@ -1,11 +1,11 @@
-"""The steer-angle-input ("validation") model of seed 001, Eq. (2), and its rear-steer form.
+"""The steer-angle-input ("validation") model of Coller (2025), Eq. (2), and its rear-steer form.
 
 With the steer angle prescribed, the roll row of the benchmark equations alone gives the lean::
 
     M_pp phi'' + g K0_pp phi = -M_pd delta'' - g K0_pd delta - v C1_pd delta' - v^2 K2_pd delta
 
-(seed 001 Eq. 2; benchmark axes, v the rear-contact speed). For a rear-steered bicycle seed 001
-S7 maps v -> -v, theta -> -theta (Eq. 3) and writes (Eq. 4)::
+(Coller (2025) Eq. 2; benchmark axes, v the rear-contact speed). For a rear-steered bicycle Coller (2025)
+Coller (2025) S7 maps v -> -v, theta -> -theta (Eq. 3) and writes (Eq. 4)::
 
     I_c1 theta'' - m g h theta = M_delta delta'' - g K_0 delta - v C_1 delta' + v^2 K_2 delta
 
@@ -31,7 +31,7 @@ __all__ = ["ValidationModel", "validation_model"]
 
 @dataclasses.dataclass(frozen=True)
 class ValidationModel:
-    """Coefficients of seed 001's validation model in its S7 Eq. (4) form.
+    """Coefficients of Coller's (2025) validation model in its S7 Eq. (4) form.
 
     ``I_c1`` (kg m^2), ``mh`` (kg m), ``M_delta`` (kg m^2), ``K_0`` (kg m), ``C_1`` (kg m),
     ``K_2`` (kg) and ``g`` are per bicycle; ``speeds`` are the speeds of travel (m/s, positive
@@ -110,9 +110,9 @@ def validation_model(
     speeds: Any = 0.0,
     steering: Literal["front", "rear"] = "front",
 ) -> ValidationModel:
-    """Seed 001's steer-angle-input validation model of a bicycle.
+    """Coller's (2025) steer-angle-input validation model of a bicycle.
 
-    ``steering="rear"`` runs the benchmark description backwards (seed 001 S7 Eq. 3-4), so the
+    ``steering="rear"`` runs the benchmark description backwards (Coller (2025) S7 Eq. 3-4), so the
     bicycle's benchmark front wheel is the trailing, steered wheel.
 
     Examples

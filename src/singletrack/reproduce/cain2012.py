@@ -45,11 +45,11 @@ def synthetic_batch(noise: float = 1.0, truth_tyres: str = "roland") -> object:
     the model with ``truth_tyres`` and each subject's Table 3 mean leans, then reduced and
     compared as the paper's were (:func:`singletrack.trials.batch.process_trials`)."""
     from singletrack.trials.batch import process_trials
-    from singletrack.trials.synthetic import seed000_protocol, synthetic_trial
+    from singletrack.trials.synthetic import cain2012_protocol, synthetic_trial
 
     trials = []
     for subject, loads in SUBJECT_LOADS.items():
-        protocol = seed000_protocol(subject, loads, leans_deg=dict(TABLE3[subject]))
+        protocol = cain2012_protocol(subject, loads, leans_deg=dict(TABLE3[subject]))
         for k, (meta, u, lean) in enumerate(protocol):
             signals, _ = synthetic_trial(meta, u, lean, noise=noise, tyres=truth_tyres,
                                          seed=1000 * int(subject) + k)  # fmt: skip

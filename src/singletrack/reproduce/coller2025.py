@@ -1,6 +1,6 @@
 """Coller (2025): every number the paper quotes about crossover speed, balance authority and
-zero/pole ratios (:func:`singletrack.balance.quotes.seed001_quotes`), the crossover speeds of
-the built-in ``rsb1`` and ``ezrsb`` vehicles, and the coefficients of its S7 appendix's Table 1
+zero/pole ratios (:func:`singletrack.balance.quotes.coller2025_quotes`), the crossover speeds of
+the built-in ``rsb1`` and ``ezrsb`` vehicles, and the coefficients of its Coller (2025) S7 appendix's Table 1
 (:func:`singletrack.balance.assumptions.assumption_table`).
 """
 
@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from singletrack.balance.assumptions import assumption_table
 from singletrack.balance.carriage import PendulumCarriage
-from singletrack.balance.quotes import seed001_quotes
+from singletrack.balance.quotes import coller2025_quotes
 from singletrack.reproduce.entry import ReproductionEntry
 from singletrack.vehicles import load_vehicle
 
@@ -43,9 +43,9 @@ _QUOTE_NOTES = (
     ("RSB1 at 0.7 m/s: |b_u|", "Eq. (24) gives 0.045 at 0.7 m/s; 0.04 holds at 1.6 m/s, perhaps "
      "carried over."),
 )
-#: S7 Table 1 entries that do not follow from the rsb1 parameter set, and why.
+#: Coller (2025) S7 Table 1 entries that do not follow from the rsb1 parameter set, and why.
 _TABLE1_NOTES = {
-    ("None", "M_delta"): ("table", "S7 kept the benchmark's steer-assembly terms (m_A u_A, I_Alx) "
+    ("None", "M_delta"): ("table", "Coller (2025) S7 kept the benchmark's steer-assembly terms (m_A u_A, I_Alx) "
                           "while changing the trail; rsb1's own rigid front assembly gives 1.586."),
     ("None", "K_0"): ("table", "The same: with rsb1's own m_A u_A the coefficient is 1.930."),
     ("A4", "M_delta"): ("a4", "Table 1's A4 row keeps the benchmark's steer-assembly terms; with "
@@ -77,7 +77,7 @@ def _lookup(pairs: tuple[tuple[str, str], ...], text: str, default: str) -> str:
 def quote_entries() -> list[ReproductionEntry]:
     """The crossover, balance-authority and zero/pole quotes against Eq. (23)-(24)."""
     out = []
-    for q in seed001_quotes():
+    for q in coller2025_quotes():
         note = _lookup(_QUOTE_NOTES, q.text, "Follows from Eq. (23)-(24) to the printed digits.")
         out.append(ReproductionEntry(PAPER, q.text, _lookup(_QUOTE_LOCATIONS, q.text, "text"),
                                      q.printed, q.computed, q.unit, tolerance=q.tolerance,
@@ -101,14 +101,14 @@ def vehicle_entries() -> list[ReproductionEntry]:
 
 
 def table1_entries() -> list[ReproductionEntry]:
-    """S7 Table 1: the rear-steered validation model's coefficients of rsb1 under A1-A4."""
+    """Coller (2025) S7 Table 1: the rear-steered validation model's coefficients of rsb1 under A1-A4."""
     out = []
     for row in assumption_table(load_vehicle("rsb1")):
         for key, printed in row.printed.items():
             anchor, note = _TABLE1_NOTES.get((row.row, key), ("table", ""))
             out.append(ReproductionEntry(
-                PAPER, f"S7 Eq. (4) coefficient {key} of rsb1, {_ROW_NAMES[row.row]}",
-                f"S7 Table 1, row {_ROW_NAMES[row.row]}", printed, row.ours[key], _UNITS[key],
+                PAPER, f"Coller (2025) S7 Eq. (4) coefficient {key} of rsb1, {_ROW_NAMES[row.row]}",
+                f"Coller (2025) S7 Table 1, row {_ROW_NAMES[row.row]}", printed, row.ours[key], _UNITS[key],
                 tolerance=_half_unit(printed),
                 note=note or "Reproduced to the printed digits.",
                 anchor=f"coller2025-{anchor}"))  # fmt: skip
@@ -116,5 +116,5 @@ def table1_entries() -> list[ReproductionEntry]:
 
 
 def entries() -> list[ReproductionEntry]:
-    """Quotes, vehicle crossover speeds and S7 Table 1."""
+    """Quotes, vehicle crossover speeds and Coller (2025) S7 Table 1."""
     return quote_entries() + vehicle_entries() + table1_entries()

@@ -1,4 +1,4 @@
-"""Steady turning: seed 000's simple model with rider lean (:mod:`singletrack.steady.simple`)
+"""Steady turning: Cain & Perkins's (2012) simple model with rider lean (:mod:`singletrack.steady.simple`)
 and its handling ratios (:mod:`singletrack.steady.ratios`)."""
 
 from singletrack.steady.simple import (

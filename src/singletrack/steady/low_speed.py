@@ -6,15 +6,15 @@ mirror and the axis flip cancelling):
 
 * :func:`linear_zero_speed_torque_radius`: the linear benchmark's zero-speed steady relation,
   the roll row of ``g K0 q = [0, T]`` with the no-slip steer ``delta = w / (R cos(lam))``;
-* :func:`karanam_chatterjee_eq13`: Karanam & Chatterjee's (seed 004) Eq. (13) for a vehicle
+* :func:`karanam_chatterjee_eq13`: Karanam & Chatterjee's (Karanam & Chatterjee (2011)) Eq. (13) for a vehicle
   whose front assembly's mass centre is on the steer axis, as printed or with the sign of its
   lean term corrected (their Eq. (8) leans the frame the wrong way; see
-  docs/reproduction-notes.md, seed 004);
+  docs/reproduction-notes.md, Karanam & Chatterjee (2011));
 * :func:`generalised_low_speed_torque_radius`: the same derivation with the front crown's
   contact migration under steer, ``e = t cos(psi) - r_f sin(psi)`` (what the full trim gives
   with toroidal tyres).
 
-All three need the front assembly's mass on the steer axis (seed 001's assumption A3) to agree
+All three need the front assembly's mass on the steer axis (Coller's (2025) assumption A3) to agree
 with one another; the linear relation holds for any benchmark bicycle with knife-edge wheels.
 """
 
@@ -55,7 +55,7 @@ def _mass_centre(bike: BenchmarkParameters) -> tuple[float, float, float]:
 
 def karanam_chatterjee_eq13(bike: BenchmarkParameters, rf: float = 0.0, rr: float = 0.0,
                             as_printed: bool = False) -> float:  # fmt: skip
-    """Seed 004 Eq. (13) as the rider's torque times R (N m^2), the convention of this module.
+    """Karanam & Chatterjee (2011) Eq. (13) as the rider's torque times R (N m^2), the convention of this module.
 
     Eq. (13) is ``T = M g a t [L + sin(psi)]`` with ``L = a (t cos psi - rf sin psi) / (h P -
     a rf - (P - a) rr)`` (trail ``t``, tilt ``psi``, wheelbase ``P``, mass ``M``, mass centre

@@ -1,4 +1,4 @@
-"""Maps of the steady-cornering trim over speed and lateral acceleration (seed 003 Figs 3, 5-16).
+"""Maps of the steady-cornering trim over speed and lateral acceleration (Cossalter et al. (2010) Figs 3, 5-16).
 
 :func:`trim_map` solves the whole grid in one vectorised call and returns an
 :class:`xarray.Dataset` with dimensions ``speed`` and ``lateral_acceleration`` (and
@@ -72,7 +72,7 @@ def result_to_dataset(result: TrimResult, dims: tuple[str, ...],
     ds = xr.Dataset(data, coords={**coords, "component": list(COMPONENTS)})
     ds.attrs.update(vehicle=result.vehicle, reference=result.reference,
                     axes="ISO 8855; positive steer torque and components steer left (into a "
-                    "left turn)", source="singletrack.steady.trim (seed 003)")  # fmt: skip
+                    "left turn)", source="singletrack.steady.trim (Cossalter et al. (2010))")  # fmt: skip
     return ds
 
 
@@ -109,7 +109,7 @@ def trim_map(
 
 def acceleration_index_curves(vehicle: CorneringVehicle, radii: Any, speeds: Any,
                               **options: Any) -> xr.Dataset:  # fmt: skip
-    """Seed 003 Fig 3: the acceleration index T / a_y against speed on each radius."""
+    """Cossalter et al. (2010) Fig 3: the acceleration index T / a_y against speed on each radius."""
     r = np.atleast_1d(np.asarray(radii, float))
     v = np.atleast_1d(np.asarray(speeds, float))
     Rg, Vg = np.meshgrid(r, v, indexing="ij")

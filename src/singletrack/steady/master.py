@@ -1,7 +1,7 @@
-"""Master steering curves (seed 004, Karanam & Chatterjee 2011).
+"""Master steering curves (Karanam & Chatterjee (2011), Karanam & Chatterjee 2011).
 
 Dimensional analysis and a Taylor expansion in the small path curvature P/R give, for a given
-vehicle in steady turns on large radii (seed 004 Eqs 2-3, 18),
+vehicle in steady turns on large radii (Karanam & Chatterjee (2011) Eqs 2-3, 18),
 
     T     ~ f0(V^2/R) + f1(0) / R
     delta ~ G4(V^2/R) + P cos(atan(V^2/(g R))) / (R cos(psi))
@@ -10,7 +10,7 @@ so the steering torque less ``f1(0)/R`` and the steer angle less its no-slip kin
 collapse, for all large radii, onto one curve each of the lateral acceleration ``V^2/R``.
 ``f1(0)`` is the low-speed limit of ``T R``. :func:`f1_zero` takes it from the full trim (any
 vehicle, any tyres: at vanishing speed the slips vanish too); for a vehicle whose front mass is
-on the steer axis it equals the closed forms of :mod:`singletrack.steady.low_speed` (seed 004
+on the steer axis it equals the closed forms of :mod:`singletrack.steady.low_speed` (Karanam & Chatterjee (2011)
 Eq. 13 with the sign of its ``sin(psi)`` term corrected, and its thick-tyre generalisation).
 
 :func:`master_curves` solves the trim on a grid of radii x lateral accelerations (one
@@ -55,7 +55,7 @@ def f1_zero(vehicle: CorneringVehicle, **options: Any) -> float:
 
 
 def kinematic_steer(vehicle: CorneringVehicle, radius: Any, lateral_acceleration: Any) -> Any:
-    """Seed 004 Eqs 16-17: ``P cos(atan(a/g)) / (R cos(psi))``, the no-slip steer (rad)."""
+    """Karanam & Chatterjee (2011) Eqs 16-17: ``P cos(atan(a/g)) / (R cos(psi))``, the no-slip steer (rad)."""
     p = vehicle.bicycle
     a = np.asarray(lateral_acceleration, float)
     return p["w"] * np.cos(np.arctan(a / p["g"])) / (np.asarray(radius, float) * np.cos(p["lam"]))
@@ -63,7 +63,7 @@ def kinematic_steer(vehicle: CorneringVehicle, radius: Any, lateral_acceleration
 
 def master_curves(vehicle: CorneringVehicle, radii: Any, lateral_accelerations: Any,
                   f1: float | None = None, **options: Any) -> xr.Dataset:  # fmt: skip
-    """Torque and steer on each radius against ``a = V^2/R``, raw and shifted (seed 004).
+    """Torque and steer on each radius against ``a = V^2/R``, raw and shifted (Karanam & Chatterjee (2011)).
 
     Returns a dataset over ``radius`` x ``lateral_acceleration`` with ``speed``,
     ``steer_torque``, ``torque_shifted = T - f1(0)/R``, ``steer``, ``steer_shifted = delta -
@@ -119,7 +119,7 @@ def master_curves(vehicle: CorneringVehicle, radii: Any, lateral_accelerations: 
             "speed": (dims, V, {"units": "m/s"}),
             "steer_torque": (dims, T, {"units": "N m"}),
             "torque_shifted": (dims, T_shift, {"units": "N m",
-                                                "description": "T - f1(0)/R (seed 004 Eq. 3)"}),
+                                                "description": "T - f1(0)/R (Karanam & Chatterjee (2011) Eq. 3)"}),
             "steer": (dims, delta, {"units": "rad"}),
             "steer_shifted": (dims, d_shift, {"units": "rad", "description":
                                               "delta - P cos(atan(a/g))/(R cos psi) (Eq. 18)"}),
@@ -135,5 +135,5 @@ def master_curves(vehicle: CorneringVehicle, radii: Any, lateral_accelerations: 
         coords={"radius": R, "lateral_acceleration": a},
     )  # fmt: skip
     ds.attrs.update(vehicle=vehicle.name, f1_zero=f1_value, reference=r.reference,
-                    source="singletrack.steady.master (seed 004)")  # fmt: skip
+                    source="singletrack.steady.master (Karanam & Chatterjee (2011))")  # fmt: skip
     return ds

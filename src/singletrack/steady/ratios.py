@@ -1,8 +1,8 @@
-"""Handling ratios of seed 000 (Figs 13-14): steering torque and steer angle per unit lateral
+"""Handling ratios of Cain & Perkins (2012) (Figs 13-14): steering torque and steer angle per unit lateral
 acceleration, against speed, for given turn radii, rider leans and tyre laws.
 
-Seed 000 plots, for the idealised tyre, ``T_delta / a_n`` (Fig. 13) for ``phi_y = 0`` (a curve
-the seed calls independent of the radius) and ``phi_y = +-3 deg`` at ``R = 12 m``, and
+Cain & Perkins (2012) plots, for the idealised tyre, ``T_delta / a_n`` (Fig. 13) for ``phi_y = 0`` (a curve
+the paper calls independent of the radius) and ``phi_y = +-3 deg`` at ``R = 12 m``, and
 ``delta / a_n`` (Fig. 14) for ``phi_y = 0``. Each point here is the prediction-mode solution
 (:func:`~singletrack.steady.simple.steady_turn`) at ``(u, R, phi_y)``, so ``a_n = u^2 / R``.
 Signs as in :mod:`singletrack.steady.simple`: ``T_delta / a_n < 0`` is a counter-steering torque.
@@ -41,9 +41,9 @@ __all__ = [
     "write_ratios_csv",
 ]
 
-#: Seed 000 Fig. 13's example radius, m.
+#: Cain & Perkins (2012) Fig. 13's example radius, m.
 FIG13_RADIUS = 12.0
-#: Seed 000 Fig. 13's rider leans, rad (-3, 0, +3 deg).
+#: Cain & Perkins (2012) Fig. 13's rider leans, rad (-3, 0, +3 deg).
 FIG13_RIDER_LEAN = tuple(math.radians(x) for x in (-3.0, 0.0, 3.0))
 
 _VARIABLES = {
@@ -146,7 +146,7 @@ def handling_ratios(
         attrs={
             "vehicle": sv.name,
             "load_case": first.load_case,
-            "model": "seed 000 simple steady-turn model, prediction mode (Figs 13-14)",
+            "model": "Cain & Perkins (2012) simple steady-turn model, prediction mode (Figs 13-14)",
             "front_normal_load_N": float(np.asarray(first.front_normal_load).flat[0]),
             "rear_normal_load_N": float(np.asarray(first.rear_normal_load).flat[0]),
         },

@@ -1,4 +1,4 @@
-"""Seed 000's simple steady-turn model of a bicycle with a leaning rider (sections 2.4-2.5).
+"""Cain & Perkins's (2012) simple steady-turn model of a bicycle with a leaning rider (sections 2.4-2.5).
 
 The bicycle runs a circle of radius ``R`` at speed ``u`` with constant roll; the rider may lean
 relative to the bicycle, which shifts the mass centre sideways and adds the roll ``phi_y``. Only
@@ -99,7 +99,7 @@ STATUSES = (STATUS_OK, STATUS_STEER, STATUS_CONVERGENCE, STATUS_SLIP, STATUS_INP
 #: Each finding in the one status vocabulary (:data:`singletrack.results.STATUSES`).
 _PUBLIC = ("ok", "ok", "not-converged", "infeasible", "infeasible")
 
-#: Seed 000's model assumption "the steer angles remain small (delta < 10 deg)".
+#: Cain & Perkins's (2012) model assumption "the steer angles remain small (delta < 10 deg)".
 DEFAULT_MAX_STEER = math.radians(10.0)
 
 #: SI units of the quantities of :class:`SteadyTurn`.
@@ -128,10 +128,10 @@ _ALL_UNITS = {**QUANTITY_UNITS, "roll_into_turn": "rad", "acceleration_index": "
 
 @dataclasses.dataclass(frozen=True)
 class SteadyTurn:
-    """The steady turn at each operating point: every quantity of seed 000 Eqs 6-17, in SI.
+    """The steady turn at each operating point: every quantity of Cain & Perkins (2012) Eqs 6-17, in SI.
 
     Arrays share one shape (the broadcast of the inputs). Signs are turn-relative (see the
-    module docstring); ``rider_lean`` is seed 000's ``phi_y``. ``status`` and ``reason`` are
+    module docstring); ``rider_lean`` is Cain & Perkins's (2012) ``phi_y``. ``status`` and ``reason`` are
     per point (object arrays of str); ``ok`` is True where ``status == "ok"``.
     """
 
@@ -387,7 +387,7 @@ def steady_turn_forward(
     normal_loads: Any = None,
     max_steer: float = DEFAULT_MAX_STEER,
 ) -> SteadyTurn:
-    """Forward solution of seed 000 (end of section 2.4): from roll, rider lean and steer.
+    """Forward solution of Cain & Perkins (2012) (end of section 2.4): from roll, rider lean and steer.
 
     Eqs 7-9 give ``a_n`` and the cambers, Eqs 11-12 (the tyre laws' inverse) the slips, Eq. 10
     (via Eq. 6) the forces, Eqs 13-14 the ground steer and radius, Eq. 6 the speed
@@ -723,7 +723,7 @@ def steady_turn_from_roll(
     tol: float = 1e-14,
     max_iter: int = 50,
 ) -> SteadyTurn:
-    """Comparison mode of seed 000 (section 2.5): from measured speed, radius and roll.
+    """Comparison mode of Cain & Perkins (2012) (section 2.5): from measured speed, radius and roll.
 
     ``a_n = u^2/R`` (Eq. 6), ``phi_y = phi - arctan(a_n/g)`` (Eq. 7), the rear camber and slip
     (Eqs 8, 12), then the front camber and slip, steer and ground steer angles from Eqs 9, 11, 13
@@ -813,7 +813,7 @@ def steady_turn(
     Examples
     --------
     Subject 1 on the instrumented bike, 12 m radius, 4 m/s, not leaning, then leaning 3 deg
-    into the turn (seed 000 section 3: the steering torque changes sign):
+    into the turn (Cain & Perkins (2012) section 3: the steering torque changes sign):
 
     >>> import numpy as np
     >>> r = steady_turn("mtb-instrumented", 4.0, 12.0, np.radians([0.0, -3.0]))

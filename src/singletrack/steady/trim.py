@@ -1,10 +1,10 @@
-"""Steady-cornering trim with steering-torque decomposition (seed 003, Cossalter et al.).
+"""Steady-cornering trim with steering-torque decomposition (Cossalter et al. (2010), Cossalter et al.).
 
 For a speed V and one of path radius R, lateral acceleration a_y or roll angle, and a
 longitudinal acceleration a_x, :func:`trim` finds the steady state of a
 :class:`~singletrack.vehicles.description.CorneringVehicle` directly from the equilibrium
 equations (no time simulation, no virtual rider), then splits the rider's steering torque into
-the components of seed 003 Fig. 4.
+the components of Cossalter et al. (2010) Fig. 4.
 
 Axes (ISO 8855): a ground frame moving with the vehicle, origin at the rear contact point, x
 along the rear wheel's heading, y left, z up. Roll ``roll`` is the rear frame's rotation about x
@@ -15,7 +15,7 @@ z-down parameters are turned into these axes in one place, :func:`_bodies`.
 
 Model (all steady in a frame rotating at the yaw rate Omega about the vertical through the turn
 centre): every body moves on a circle; its d'Alembert force is -m a with a = Omega z x v, plus a
-uniform -m a_x along the path for braking or accelerating (quasi-steady, as seed 003 does); its
+uniform -m a_x along the path for braking or accelerating (quasi-steady, as Cossalter et al. (2010) does); its
 inertial torque is -Omega z x H (H constant in the rotating frame). The wheels spin at the
 no-slip rate (also when a slip ratio kappa is solved for: that changes the spin terms by the
 order of kappa, 1-4 % when braking hard); under a_x each wheel's spin grows as the speed does,
@@ -25,7 +25,7 @@ point of its tube-centre circle, so the contact point migrates across the crown 
 Equations: the whole vehicle's force and moment balance (6), the front contact on the ground
 (1), and per tyre either its law (lateral force from slip angle and camber) or, for a no-slip
 tyre, zero slip; plus the longitudinal split: braking shares the force so that both tyres have
-the same longitudinal slip (seed 003), otherwise the rear wheel drives and the front rolls free
+the same longitudinal slip (Cossalter et al. (2010)), otherwise the rear wheel drives and the front rolls free
 (its spin balance). The steering torque follows from the front assembly's moment balance about
 the steer axis.
 
@@ -37,7 +37,7 @@ four iterations) or lands on a spurious branch (steer beyond 60 deg or a slip an
 25 deg, where no tyre law is meant to work), is solved again by continuation from a mild turn
 to the asked one; if that fails too, it is reported with the reason.
 
-Decomposition (seed 003 Fig. 4): each component is the moment an effect exerts on the front
+Decomposition (Cossalter et al. (2010) Fig. 4): each component is the moment an effect exerts on the front
 assembly (front frame and front wheel) about the steer axis, ISO sign (positive steers left,
 i.e. *into* a left turn: positive = misaligning in a left turn). They are: ``S`` front tyre
 longitudinal force, ``F`` lateral force, ``N`` normal load, ``T_y`` rolling-resistance torque,

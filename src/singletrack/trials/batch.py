@@ -75,7 +75,7 @@ def _finish(blocks: list[pd.DataFrame], metas: dict[str, TrialMeta], problems: l
 def process_folder(folder: str | os.PathLike[str], tyres: Sequence[str] = TYRES,
                    radius: str = "nominal") -> BatchResult:  # fmt: skip
     """Every trial of a folder (files that do not pair are reported, not ignored); ``radius``
-    is the one the model is given ("nominal", as seed 000, or "measured")."""
+    is the one the model is given ("nominal", as Cain & Perkins (2012), or "measured")."""
     stems, problems = find_trials(folder)
     blocks, metas = [], {}
     for stem in stems:

@@ -1,6 +1,6 @@
-"""Model against measurement (seed 000 section 2.5, Tables 3-5).
+"""Model against measurement (Cain & Perkins (2012) section 2.5, Tables 3-5).
 
-For every steady block, seed 000's comparison mode (:func:`~singletrack.steady.simple.
+For every steady block, Cain & Perkins's (2012) comparison mode (:func:`~singletrack.steady.simple.
 steady_turn_from_roll`) takes the measured speed, radius and roll and predicts the rider lean
 phi_y, the steer angle and the steering torque, for each tyre set; then:
 
@@ -34,7 +34,7 @@ def model_predictions(blocks: pd.DataFrame, metas: dict[str, TrialMeta],
     """The steady blocks with, per tyre set, the predicted ``rider_lean_<tyre>``,
     ``steer_<tyre>``, ``steer_torque_<tyre>`` and ``status_<tyre>`` (vectorised per trial),
     and ``roll_model``, the non-leaning rider's roll atan(u^2/(g R)). ``radius``: the radius
-    the model is given, "nominal" (the marked curve, as seed 000 section 2.5 does) or
+    the model is given, "nominal" (the marked curve, as Cain & Perkins (2012) section 2.5 does) or
     "measured" (u/|r|, which from the front-wheel speed is about sqrt(R^2 + l^2))."""
     if radius not in ("nominal", "measured"):
         raise ValueError(f"radius {radius!r}: expected 'nominal' or 'measured'")
@@ -76,9 +76,9 @@ def linear_fit(predicted: np.ndarray, measured: np.ndarray) -> dict[str, float]:
 
 
 def lean_table(pred: pd.DataFrame, tyre: str = "idealized") -> pd.DataFrame:
-    """Seed 000 Table 3: mean (and standard deviation) of phi_y by subject and lean, in deg."""
+    """Cain & Perkins (2012) Table 3: mean (and standard deviation) of phi_y by subject and lean, in deg."""
     col = f"rider_lean_{tyre}"
-    both = pred.assign(subject="all")  # seed 000 Table 3's pooled "1 & 2" row
+    both = pred.assign(subject="all")  # Cain & Perkins (2012) Table 3's pooled "1 & 2" row
     frames = []
     for data in (pred, both):
         g = data.groupby(["subject", "lean_condition"])[col]
@@ -89,7 +89,7 @@ def lean_table(pred: pd.DataFrame, tyre: str = "idealized") -> pd.DataFrame:
 
 
 def fit_tables(pred: pd.DataFrame, tyres: Sequence[str] = TYRES) -> dict[str, pd.DataFrame]:
-    """Seed 000 Tables 4 (steer and torque per tyre set) and 5 (torque per lean condition,
+    """Cain & Perkins (2012) Tables 4 (steer and torque per tyre set) and 5 (torque per lean condition,
     idealised tyres): the linear fits of measured on predicted (angles in deg)."""
     deg = 180 / math.pi
     # Table 4's first rows: measured roll against the non-leaning rider's, for the normal

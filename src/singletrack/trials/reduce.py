@@ -1,8 +1,8 @@
-"""Data reduction of an instrumented-bicycle trial (seed 000 section 2.3).
+"""Data reduction of an instrumented-bicycle trial (Cain & Perkins (2012) section 2.3).
 
 From the signals of :mod:`singletrack.trials.format` to steady-turning blocks:
 
-* IMU to bicycle frame, seed 000 Eq. 1 in the spec's axes: ``v_b1 = cos(l) v_s1 - sin(l)
+* IMU to bicycle frame, Cain & Perkins (2012) Eq. 1 in the spec's axes: ``v_b1 = cos(l) v_s1 - sin(l)
   v_s3``, ``v_b2 = v_s2``, ``v_b3 = sin(l) v_s1 + cos(l) v_s3`` (``l`` the seat-tube angle);
 * speed ``u`` from the front-wheel reed switch: the circumference over the time between
   successive rising edges, at the interval's midpoint, interpolated to the samples;
@@ -18,12 +18,12 @@ From the signals of :mod:`singletrack.trials.format` to steady-turning blocks:
 * steady periods: the metadata's ``[[steady_period]]``, or found: runs of at least one block
   length where the yaw rate has the trial's direction and ``R`` (1 s moving mean) is within a
   factor of 2 of the nominal radius, trimmed to where the (1 s mean) yaw rate is within 10 % of
-  the run's median (this replaces the seed's visual inspection);
+  the run's median (this replaces the paper's visual inspection);
 * blocks: 5 s windows starting every 0.5 s in each period, averaged; a block is steady when
   ``|du/dt| <= 0.1 m/s^2`` (slope of a line fitted to ``u``) and the steer angle's standard
-  deviation is at most 3 deg (the seed's criteria).
+  deviation is at most 3 deg (the paper's criteria).
 
-Results are turn-relative, as the spec and seed 000 report them: roll, steer, torque positive
+Results are turn-relative, as the spec and Cain & Perkins (2012) report them: roll, steer, torque positive
 into the turn (the turn direction is in the ``direction`` column).
 """
 
@@ -44,7 +44,7 @@ from singletrack.trials.format import Trial, TrialMeta
 __all__ = ["BLOCK_SECONDS", "BLOCK_STEP", "G", "reduce_row_groups", "reduce_signals", "reduce_trial",
            "speed_from_pulses"]
 
-BLOCK_SECONDS, BLOCK_STEP = 5.0, 0.5  # seed 000: five-second blocks shifted by 0.5 s
+BLOCK_SECONDS, BLOCK_STEP = 5.0, 0.5  # Cain & Perkins (2012): five-second blocks shifted by 0.5 s
 MAX_FORWARD_ACCELERATION = 0.1  # m/s^2
 MAX_STEER_STD_DEG = 3.0
 G = 9.81
@@ -234,7 +234,7 @@ def _channels(meta: TrialMeta, signals: Mapping[str, np.ndarray],
 
 def _blocks_frame(meta: TrialMeta, t0: np.ndarray, st: dict[str, np.ndarray],
                   g: float) -> pd.DataFrame:  # fmt: skip
-    """The blocks' table from their statistics (the seed's criteria, turn-relative)."""
+    """The blocks' table from their statistics (the paper's criteria, turn-relative)."""
     b, s = meta.bicycle, meta.turn_sign
     n, nf = st["n"], st["nf"]
     mean = {c: st[f"s_{c}"] / n for c in _MEANS}

@@ -1,5 +1,5 @@
-"""Synthetic instrumented-bicycle trials from seed 000's model, for tests, demonstrations and
-the report (the seed's measured trials are not available).
+"""Synthetic instrumented-bicycle trials from Cain & Perkins's (2012) model, for tests, demonstrations and
+the report (the paper's measured trials are not available).
 
 A trial rides straight, turns in over two seconds, holds the steady turn that
 :func:`singletrack.steady.simple.steady_turn` predicts for (u, R, phi_y), and writes the
@@ -19,16 +19,16 @@ from singletrack.steady.simple import steady_turn
 from singletrack.trials.format import TrialBicycle, TrialMeta
 from singletrack.vehicles.static_loads import LoadCase, SteadyVehicle
 
-__all__ = ["MTB_TRIAL_BICYCLE", "seed000_protocol", "steady_vehicle_of", "synthetic_trial"]
+__all__ = ["MTB_TRIAL_BICYCLE", "cain2012_protocol", "steady_vehicle_of", "synthetic_trial"]
 
-#: The instrumented mountain bike of seed 000 section 2.1 in the trial format's terms.
+#: The instrumented mountain bike of Cain & Perkins (2012) section 2.1 in the trial format's terms.
 MTB_TRIAL_BICYCLE = TrialBicycle(wheelbase=1.047, head_angle=72.0, trail=0.058,
                                  front_wheel_radius=0.3302, front_wheel_circumference=2.0747,
                                  seat_tube_angle=17.0, torque_sensor_stiffness=4.97)  # fmt: skip
 
 
 def steady_vehicle_of(meta: TrialMeta) -> SteadyVehicle:
-    """The seed-000 model vehicle of a trial's metadata."""
+    """The paper-000 model vehicle of a trial's metadata."""
     b = meta.bicycle
     return SteadyVehicle(name=f"trial {meta.id}", wheelbase=b.wheelbase,
                          steer_axis_tilt=math.radians(90.0 - b.head_angle), trail=b.trail,
@@ -44,7 +44,7 @@ def synthetic_trial(meta: TrialMeta, speed: float, rider_lean: float = 0.0, *,
                     seed: int = 0) -> tuple[dict[str, np.ndarray], dict[str, float]]:  # fmt: skip
     """Signals of one trial and the truth of its steady part (turn-relative, SI).
 
-    ``rider_lean`` is seed 000's phi_y (rad, positive leaning out of the turn); ``radius``
+    ``rider_lean`` is Cain & Perkins's (2012) phi_y (rad, positive leaning out of the turn); ``radius``
     defaults to the nominal one. ``noise`` scales the sensor noise (1 = about an ADXL335 /
     ENC-03M / strain-gauge level). Returns (signals by column, truth).
     """
@@ -97,13 +97,13 @@ def synthetic_trial(meta: TrialMeta, speed: float, rider_lean: float = 0.0, *,
     return signals, truth
 
 
-def seed000_protocol(subject: str = "1", loads: tuple[float, float] = (267.0, 508.0),
+def cain2012_protocol(subject: str = "1", loads: tuple[float, float] = (267.0, 508.0),
                      speeds: dict[str, float] | None = None,
                      leans_deg: dict[str, float] | None = None,
                      ) -> list[tuple[TrialMeta, float, float]]:  # fmt: skip
-    """Seed 000's protocol for one subject: 6 curves x 3 speeds x 3 lean conditions, as
+    """Cain & Perkins's (2012) protocol for one subject: 6 curves x 3 speeds x 3 lean conditions, as
     (metadata, speed, rider lean) with alternating directions. The speeds and leans are
-    assumptions (the seed reports neither per trial): 2.5, 3.5, 4.5 m/s and phi_y = -2.4, -0.3,
+    assumptions (the paper reports neither per trial): 2.5, 3.5, 4.5 m/s and phi_y = -2.4, -0.3,
     +2.0 deg (its Table 3 means) for into, normal and out."""
     speeds = speeds or {"slow": 2.5, "medium": 3.5, "fast": 4.5}
     leans_deg = leans_deg or {"into": -2.4, "normal": -0.3, "out": 2.0}

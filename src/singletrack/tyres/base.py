@@ -1,6 +1,6 @@
 """The one protocol every tyre force law follows, and the result of its inverse.
 
-Signs (ISO 8855 at the contact, or seed 000's turn-relative form): the lateral force ``F_y``,
+Signs (ISO 8855 at the contact, or Cain & Perkins's (2012) turn-relative form): the lateral force ``F_y``,
 slip angle ``alpha`` and camber ``gamma`` are positive toward the same side, so that a positive
 slip or camber gives a positive force on a normal tyre. ``normal_load`` ``F_z`` is the (positive,
 upward) ground reaction, N. Angles in radians.
@@ -37,7 +37,7 @@ class TyreModel(Protocol):
     """A lateral tyre force law ``F_y = F(alpha, gamma, F_z)`` and its inverse in ``alpha``.
 
     Implementations: :class:`~singletrack.tyres.Idealized` (no slip),
-    :class:`~singletrack.tyres.Linear` (seed 000 Eq. 10, Table 1). A Magic Formula law adds
+    :class:`~singletrack.tyres.Linear` (Cain & Perkins (2012) Eq. 10, Table 1). A Magic Formula law adds
     itself by providing the same four methods and a ``name``.
     """
 

@@ -38,7 +38,7 @@ __all__ = [
 ]
 
 #: Longitudinal slip stiffness per unit load used when a law has none of its own, 1/(unit slip):
-#: a load-proportional stiffness makes seed 003's equal-slip braking split the braking force in
+#: a load-proportional stiffness makes Cossalter et al.'s (2010) equal-slip braking split the braking force in
 #: proportion to the normal loads.
 DEFAULT_LONGITUDINAL_STIFFNESS = 15.0
 
@@ -119,7 +119,7 @@ class LinearContact:
 
     Examples
     --------
-    >>> t = LinearContact(c_alpha=14.325, c_gamma=1.0)   # seed 000 Table 1, Sharp
+    >>> t = LinearContact(c_alpha=14.325, c_gamma=1.0)   # Cain & Perkins (2012) Table 1, Sharp
     >>> float(t.contact_forces(0.0, 0.01, 0.1, 500.0, 5.0).Fy)
     121.625
     """

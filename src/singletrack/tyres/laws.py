@@ -1,6 +1,6 @@
-"""The idealised (no-slip) tyre and linear tyre laws, with seed 000's Table 1 sets.
+"""The idealised (no-slip) tyre and linear tyre laws, with Cain & Perkins's (2012) Table 1 sets.
 
-Seed 000 Eq. 10, for each wheel ``i``::
+Cain & Perkins (2012) Eq. 10, for each wheel ``i``::
 
     F_yi = C_Falpha_i alpha_i + C_Fgamma_i gamma_i
 
@@ -9,14 +9,14 @@ with, in Table 1 (per wheel, ``F_zi`` its normal load in N, stiffnesses in N/rad
 ============  =========================================  ==========================================
 set           C_Falpha                                   C_Fgamma
 ============  =========================================  ==========================================
-idealised     infinity (the seed's text prints "8")      0
+idealised     infinity (the paper's text prints "8")      0
 Roland [11]   F_zi (1 - 4.88e-4 N^-1 F_zi) x 12.9        F_zi (1 - 4.88e-4 N^-1 F_zi) x 0.186
 Sharp [19]    14.325 F_zi                                1 x F_zi
 ============  =========================================  ==========================================
 
 Roland's stiffnesses are a quadratic in the load that peaks at ``F_z = 1/(2 x 4.88e-4) = 1025 N``
 and is zero at ``2049 N``: above that load the law gives no lateral force from slip, and
-:meth:`Linear.slip_for_force` says so per point. The seed neglected Roland's cubic slip term and
+:meth:`Linear.slip_for_force` says so per point. The paper neglected Roland's cubic slip term and
 Sharp's aligning moment; so do these laws.
 """
 
@@ -33,7 +33,7 @@ from singletrack.tyres.base import SlipSolution, broadcast_inputs, empty_reasons
 
 __all__ = ["ROLAND_LOAD_SENSITIVITY", "Idealized", "Linear"]
 
-#: Roland's load-sensitivity coefficient of seed 000 Table 1, 1/N.
+#: Roland's load-sensitivity coefficient of Cain & Perkins (2012) Table 1, 1/N.
 ROLAND_LOAD_SENSITIVITY = -4.88e-4
 
 
@@ -47,10 +47,10 @@ def _load_check(fz: np.ndarray, reason: np.ndarray) -> np.ndarray:
 
 @dataclasses.dataclass(frozen=True)
 class Idealized:
-    """The idealised tyre of seed 000 (after Cossalter): no side slip and no camber force,
+    """The idealised tyre of Cain & Perkins (2012) (after Cossalter): no side slip and no camber force,
     ``C_Falpha = infinity``, ``C_Fgamma = 0``. It gives any lateral force at zero slip.
 
-    Seed 000 Table 1 prints its ``C_Falpha`` as "8": an infinity sign lost in text extraction.
+    Cain & Perkins (2012) Table 1 prints its ``C_Falpha`` as "8": an infinity sign lost in text extraction.
 
     Examples
     --------
@@ -93,7 +93,7 @@ class Idealized:
 
 @dataclasses.dataclass(frozen=True)
 class Linear:
-    """A linear tyre, seed 000 Eq. 10: ``F_y = C_Falpha(F_z) alpha + C_Fgamma(F_z) gamma``.
+    """A linear tyre, Cain & Perkins (2012) Eq. 10: ``F_y = C_Falpha(F_z) alpha + C_Fgamma(F_z) gamma``.
 
     Parameters
     ----------
@@ -105,14 +105,14 @@ class Linear:
         ``k``, 1/N (Roland: -4.88e-4); only with ``load_proportional=True``.
     friction : float or None
         Optional limit on ``|F_y| / F_z`` (a friction coefficient): a force beyond it is reported
-        as one the law cannot give. None: no limit (the seed's laws have none).
+        as one the law cannot give. None: no limit (the paper's laws have none).
     max_slip : float or None
         Optional limit on ``|alpha|``, rad, beyond which the linear law is not trusted.
     name : str
 
     Examples
     --------
-    Seed 000 Table 1, Roland's set at subject 1's front load (267 N):
+    Cain & Perkins (2012) Table 1, Roland's set at subject 1's front load (267 N):
 
     >>> roland = Linear.roland()
     >>> c_alpha, c_gamma = roland.cornering_stiffness(267.0), roland.camber_stiffness(267.0)
@@ -161,12 +161,12 @@ class Linear:
 
     @classmethod
     def roland(cls, **limits: Any) -> Linear:
-        """Roland's set of seed 000 Table 1 (cubic slip term neglected, as in the seed)."""
+        """Roland's set of Cain & Perkins (2012) Table 1 (cubic slip term neglected, as in the paper)."""
         return cls(12.9, 0.186, ROLAND_LOAD_SENSITIVITY, name="roland", **limits)
 
     @classmethod
     def sharp(cls, **limits: Any) -> Linear:
-        """Sharp's set of seed 000 Table 1 (aligning moment neglected, as in the seed)."""
+        """Sharp's set of Cain & Perkins (2012) Table 1 (aligning moment neglected, as in the paper)."""
         return cls(14.325, 1.0, 0.0, name="cain2012-sharp", **limits)
 
     @classmethod

@@ -64,7 +64,7 @@ def derived_quantities(p: Mapping[str, Any] | Any) -> dict[str, np.ndarray]:
     ITzz = IRzz + q["IBzz"] + q["IHzz"] + IFzz + mB * xB**2 + mH * xH**2 + mF * w**2
 
     mA = mH + mF
-    # a massless front assembly (seed 001 A4) has no mass centre: put it on the steer axis at
+    # a massless front assembly (Coller (2025) A4) has no mass centre: put it on the steer axis at
     # the ground, so that u_A = 0 and its static and inertial terms vanish
     massless = mA == 0
     safe_mA = np.where(massless, 1.0, mA)

@@ -5,16 +5,16 @@ name the one convention they use:
 
 * ``steer_axis_tilt`` (epsilon, the benchmark's ``lam``): the steer axis's angle from the
   vertical, positive with the top of the axis tilted rearwards. The **head angle** is its
-  complement, measured from the ground: ``head_angle = pi/2 - steer_axis_tilt``. (Seed 000,
+  complement, measured from the ground: ``head_angle = pi/2 - steer_axis_tilt``. (Cain & Perkins (2012),
   below its Eq. 16, prints "pi minus the head angle"; it is pi/2 minus the head angle.)
-* ``fork_offset`` (rake, seed 000's ``l_R``): the perpendicular distance from the front axle to
+* ``fork_offset`` (rake, Cain & Perkins's (2012) ``l_R``): the perpendicular distance from the front axle to
   the steer axis, positive with the axle ahead of the axis.
-* ``trail`` (seed 000's ``t``, the benchmark's ``c``): the ground distance from the front contact
+* ``trail`` (Cain & Perkins's (2012) ``t``, the benchmark's ``c``): the ground distance from the front contact
   point forward to where the steer axis meets the ground, positive with the contact behind.
-* ``mechanical_trail`` (seed 000's ``t_c``, "normal trail"): the perpendicular distance from the
-  front contact point to the steer axis, ``t_c = t cos(epsilon)`` (seed 000 Eq. 16).
+* ``mechanical_trail`` (Cain & Perkins's (2012) ``t_c``, "normal trail"): the perpendicular distance from the
+  front contact point to the steer axis, ``t_c = t cos(epsilon)`` (Cain & Perkins (2012) Eq. 16).
 
-Derivation of the trail (seed 000 Fig. 9; Eq. 15 is garbled in the seed's text). Put the front
+Derivation of the trail (Cain & Perkins (2012) Fig. 9; Eq. 15 is garbled in the paper's text). Put the front
 contact point at the origin, x forward, z up, a knife-edge wheel of radius ``r_f`` upright and
 unsteered, so the axle is at ``(0, r_f)``. The steer axis runs up and back along
 ``(-sin eps, cos eps)``; its forward normal is ``n = (cos eps, sin eps)``, and it passes through
@@ -25,11 +25,11 @@ the axle moved back by the offset, ``(0, r_f) - l_R n``. It meets the ground aft
     l_R = r_f sin(eps) - t cos(eps)              (fork offset from trail)
     t_c = t cos(eps) = r_f sin(eps) - l_R        (mechanical trail)
 
-Seed 000 prints Eq. 15 as ``t = (r_f cos(pi - eps) - l_R)/sin(pi - eps)``, which is negative for
+Cain & Perkins (2012) prints Eq. 15 as ``t = (r_f cos(pi - eps) - l_R)/sin(pi - eps)``, which is negative for
 any real bicycle; with the head angle ``pi/2 - eps`` in place of ``pi - eps`` it is the form above.
 
-Steer kinematics (seed 000 Eqs 9 and 14). A rear frame rolled by ``phi`` and a front frame steered
-by ``delta`` about the tilted axis, with pitch neglected (seed 000's assumption) and knife-edge
+Steer kinematics (Cain & Perkins (2012) Eqs 9 and 14). A rear frame rolled by ``phi`` and a front frame steered
+by ``delta`` about the tilted axis, with pitch neglected (Cain & Perkins's (2012) assumption) and knife-edge
 wheels. Rotating the front wheel's spin axis gives, **exactly** for that geometry::
 
     sin(gamma_f) = cos(delta) sin(phi) + sin(delta) sin(eps) cos(phi)           (front camber)
@@ -37,13 +37,13 @@ wheels. Rotating the front wheel's spin axis gives, **exactly** for that geometr
 
 (``delta'`` the ground steer angle: the angle, in the ground plane, between the front wheel's
 heading and the rear frame's). With ``sin(delta) ~ delta``, ``cos(delta) ~ 1`` and
-``tan(delta') ~ delta'`` these become the seed's Eqs 9 and 14, the **small-angle** forms::
+``tan(delta') ~ delta'`` these become the paper's Eqs 9 and 14, the **small-angle** forms::
 
     gamma_f = arcsin(sin(phi) + delta cos(phi) sin(eps))                       (Eq. 9)
     delta'  = delta cos(eps) / (cos(phi) - delta sin(phi) sin(eps))            (Eq. 14)
 
 Signs: roll, steer, camber and ground steer are all positive toward the same side (the centre of
-the turn, in seed 000's turn-relative convention).
+the turn, in Cain & Perkins's (2012) turn-relative convention).
 """
 
 from __future__ import annotations
@@ -113,7 +113,7 @@ def head_angle_from_steer_axis_tilt(steer_axis_tilt: Any) -> np.ndarray:
 
 
 def trail_from_fork_offset(wheel_radius: Any, steer_axis_tilt: Any, fork_offset: Any) -> np.ndarray:
-    """Trail ``t = (r_f sin(eps) - l_R) / cos(eps)`` (seed 000 Eq. 15, derived; see module).
+    """Trail ``t = (r_f sin(eps) - l_R) / cos(eps)`` (Cain & Perkins (2012) Eq. 15, derived; see module).
 
     Parameters
     ----------
@@ -151,7 +151,7 @@ def fork_offset_from_trail(wheel_radius: Any, steer_axis_tilt: Any, trail: Any) 
 
     Examples
     --------
-    Seed 000's mountain bike (head angle 72 deg, trail 58 mm, 26 in wheels):
+    Cain & Perkins's (2012) mountain bike (head angle 72 deg, trail 58 mm, 26 in wheels):
 
     >>> import numpy as np
     >>> round(float(fork_offset_from_trail(0.3302, np.radians(18.0), 0.058)), 6)
@@ -164,7 +164,7 @@ def fork_offset_from_trail(wheel_radius: Any, steer_axis_tilt: Any, trail: Any) 
 
 
 def mechanical_trail(trail: Any, steer_axis_tilt: Any) -> np.ndarray:
-    """Mechanical (normal) trail ``t_c = t cos(eps)`` (seed 000 Eq. 16).
+    """Mechanical (normal) trail ``t_c = t cos(eps)`` (Cain & Perkins (2012) Eq. 16).
 
     Examples
     --------
@@ -203,7 +203,7 @@ def front_camber_sine(steer: Any, roll: Any, steer_axis_tilt: Any, exact: bool =
 
 
 def front_camber(steer: Any, roll: Any, steer_axis_tilt: Any, exact: bool = False) -> np.ndarray:
-    """Front-wheel camber angle ``gamma_f`` (seed 000 Eq. 9, or its exact form).
+    """Front-wheel camber angle ``gamma_f`` (Cain & Perkins (2012) Eq. 9, or its exact form).
 
     ``exact=False``: ``arcsin(sin(phi) + delta cos(phi) sin(eps))`` (Eq. 9, small steer);
     ``exact=True``: ``arcsin(cos(delta) sin(phi) + sin(delta) sin(eps) cos(phi))``.
@@ -250,7 +250,7 @@ def ground_steer_denominator(steer: Any, roll: Any, steer_axis_tilt: Any) -> np.
 def ground_steer_angle(
     steer: Any, roll: Any, steer_axis_tilt: Any, exact: bool = False
 ) -> np.ndarray:
-    """Ground (kinematic) steer angle ``delta'`` (seed 000 Eq. 14, or its exact form).
+    """Ground (kinematic) steer angle ``delta'`` (Cain & Perkins (2012) Eq. 14, or its exact form).
 
     ``exact=False``: ``delta cos(eps) / (cos(phi) - delta sin(phi) sin(eps))`` (Eq. 14);
     ``exact=True``: ``arctan2(sin(delta) cos(eps), cos(delta) cos(phi) - sin(delta) sin(eps)

@@ -1,15 +1,15 @@
-"""Rear-steered bicycles built from the benchmark, as seed 001 (S7 appendix) describes them.
+"""Rear-steered bicycles built from the benchmark, as Coller (2025) (S7 appendix) describes them.
 
-Seed 001 (Klein's rear-steered bike I, S7 Table 1) takes the benchmark bicycle of Meijaard et
+Coller (2025) (Klein's rear-steered bike I, S7 Table 1) takes the benchmark bicycle of Meijaard et
 al. (2007) and changes three numbers: wheelbase beta = 1.09 m, total mass centre alpha = 0.61 beta
 ahead of the *unsteered* wheel's contact point, and trail d = 0.025 m. Running the benchmark
 backwards makes its front (steered) wheel trail behind, so the benchmark's rear wheel is the
 unsteered one and alpha is the benchmark's ``xT``.
 
-The paper does not say where the bodies go. Our choices, each preserving what S7 keeps fixed:
+The paper does not say where the bodies go. Our choices, each preserving what Coller (2025) S7 keeps fixed:
 
 1. ``w`` and ``c`` take the new wheelbase and trail; ``c`` is the benchmark's horizontal trail
-   (S7's caster ratio mu = (d/beta) cos(lambda) is the benchmark's mu = c cos(lam)/w).
+   (Coller (2025) S7's caster ratio mu = (d/beta) cos(lambda) is the benchmark's mu = c cos(lam)/w).
 2. The front frame H (fork, handlebar) moves forward with the front wheel (``xH += dw``): the
    steer assembly keeps its shape and its place relative to the front wheel; only the steer
    axis moves relative to it (a new fork offset makes the new trail).
@@ -22,7 +22,7 @@ The paper does not say where the bodies go. Our choices, each preserving what S7
 
 With these choices I_c1, m h, C_1 and K_2 of Table 1's "None" row are reproduced to the printed
 digits (80.82, 80.95, 51.48, 71.68). M_delta and K_0 are not (1.586 and 1.930 against 1.384 and
-1.564): S7 kept the benchmark's steer-assembly terms (m_A u_A, I_lambda_x) unchanged although the
+1.564): Coller (2025) S7 kept the benchmark's steer-assembly terms (m_A u_A, I_lambda_x) unchanged although the
 trail moved, which no rigid front assembly with the benchmark's fork and wheel can do; see
 docs/reproduction-notes.md and ``tests/vehicles/test_rear_steered.py``.
 """
@@ -39,7 +39,7 @@ __all__ = ["EZRSB", "RSB1", "RearSteeredSpec", "rear_steered_from_benchmark"]
 
 @dataclasses.dataclass(frozen=True)
 class RearSteeredSpec:
-    """What seed 001 gives of a rear-steered bicycle."""
+    """What Coller (2025) gives of a rear-steered bicycle."""
 
     name: str
     description: str
@@ -50,7 +50,7 @@ class RearSteeredSpec:
 
 RSB1 = RearSteeredSpec(
     "rsb1",
-    "Klein's Rear-Steered Bike I as seed 001 S7 Table 1 builds it from the benchmark "
+    "Klein's Rear-Steered Bike I as Coller (2025) S7 Table 1 builds it from the benchmark "
     "(beta 1.09 m, alpha 0.61 beta = 0.665 m, trail 0.025 m); ride it at negative speed",
     1.09,
     0.665,
@@ -58,7 +58,7 @@ RSB1 = RearSteeredSpec(
 )
 EZRSB = RearSteeredSpec(
     "ezrsb",
-    "The 'easy' rear-steered bike of seed 001 Fig 16 (beta 0.62 m, alpha 0.2 beta), built from "
+    "The 'easy' rear-steered bike of Coller (2025) Fig 16 (beta 0.62 m, alpha 0.2 beta), built from "
     "the benchmark like rsb1, trail 0.025 m assumed; ride it at negative speed",
     0.62,
     0.124,
@@ -95,7 +95,7 @@ def rear_steered_from_benchmark(
         description=spec.description,
         source=f"built from {benchmark.name} by singletrack.vehicles.rear_steered",
         notes=(
-            f"Seed 001 S7: wheelbase {spec.wheelbase} m, mass centre {spec.mass_centre} m ahead "
+            f"Coller (2025) S7: wheelbase {spec.wheelbase} m, mass centre {spec.mass_centre} m ahead "
             f"of the unsteered (benchmark rear) wheel, trail {spec.trail} m. Front frame moved "
             "with the front wheel; trail changed by the fork offset; rear frame moved to place "
             "the mass centre. Regenerate with singletrack.vehicles.rear_steered."

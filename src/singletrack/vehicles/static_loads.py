@@ -1,6 +1,6 @@
 """Geometry and static wheel loads: the view of a vehicle that the simple steady model takes.
 
-Seed 000's steady-turn model needs the wheelbase, the steer-axis tilt, the trail and the static
+Cain & Perkins's (2012) steady-turn model needs the wheelbase, the steer-axis tilt, the trail and the static
 normal loads on the two wheels, nothing else (no inertias). :class:`StaticLoads` holds exactly
 that, with any number of named **load cases** (rider and posture) and a default one. Any
 benchmark bicycle converts with :func:`static_loads_from_benchmark`; the static loads follow
@@ -28,7 +28,7 @@ ending in ``_deg`` (degrees)::
     trail = 0.058                    # m; exactly one of: trail, mechanical_trail, fork_offset
     front_wheel_radius = 0.3302      # m, >= 0 (needed with fork_offset)
     rear_wheel_radius = 0.3302       # m, >= 0
-    mass_centre_height = 1.1         # m, optional (not used by the seed-000 model)
+    mass_centre_height = 1.1         # m, optional (not used by the paper-000 model)
 
     [load_cases.subject-1]
     front = 267.0                    # N, static normal load on the front wheel
@@ -158,7 +158,7 @@ class StaticLoads:
     default_load_case : str
         The case used when none is named; defaults to the only one when there is one.
     mass_centre_height : float or None
-        m, optional; the seed-000 model does not need it.
+        m, optional; the paper-000 model does not need it.
     g : float
         Gravitational acceleration, m/s^2.
 
@@ -258,12 +258,12 @@ class StaticLoads:
 
     @property
     def mechanical_trail(self) -> float:
-        """Mechanical (normal) trail ``t cos(eps)``, m (seed 000 Eq. 16)."""
+        """Mechanical (normal) trail ``t cos(eps)``, m (Cain & Perkins (2012) Eq. 16)."""
         return float(mechanical_trail(self.trail, self.steer_axis_tilt))
 
     @property
     def fork_offset(self) -> float:
-        """Fork offset (rake) ``r_f sin(eps) - t cos(eps)``, m (seed 000 Eq. 15 inverted)."""
+        """Fork offset (rake) ``r_f sin(eps) - t cos(eps)``, m (Cain & Perkins (2012) Eq. 15 inverted)."""
         return float(
             fork_offset_from_trail(self.front_wheel_radius, self.steer_axis_tilt, self.trail)
         )

@@ -95,7 +95,7 @@ def authority_figure(curves: Sequence[tuple[str, np.ndarray, np.ndarray, str]], 
 
 
 def uprighting_figure(t: np.ndarray, panels: Sequence[tuple[str, dict[str, np.ndarray]]]) -> Any:
-    """S7 Figs 3B, 4A, 4B: uprighting moment (right side of Eq. 4) against time; the layout
+    """Coller (2025) S7 Figs 3B, 4A, 4B: uprighting moment (right side of Eq. 4) against time; the layout
     keeps each panel's labels clear of its neighbours."""
     fig, axes = plt.subplots(1, len(panels), figsize=(5.2 * len(panels), 3.8), squeeze=False,
                              layout="constrained")  # fmt: skip

@@ -18,7 +18,7 @@ from singletrack.balance.carriage import (
     carriage_paths,
 )
 from singletrack.balance.controllability import balance_analysis, balance_authority
-from singletrack.balance.quotes import seed001_quotes
+from singletrack.balance.quotes import coller2025_quotes
 from singletrack.balance.riding import lqr_rider, ride
 from singletrack.linear.validation import validation_model
 from singletrack.report.document import Figure, Section, Table, Text, figure_svg
@@ -148,7 +148,7 @@ def uprighting_fig() -> Figure:
                                      "simplified total": terms_simple["total"]}),
         ("full model, term by term", terms_full),
     ])  # fmt: skip
-    return Figure(figure_svg(fig), "Uprighting moment (right side of S7 Eq. 4) for the logistic "
+    return Figure(figure_svg(fig), "Uprighting moment (right side of Coller (2025) S7 Eq. 4) for the logistic "
                   "input at 1.1 m/s, rsb1: the simplified model's terms, the two totals, and the "
                   "full model term by term.", "balance-uprighting",
                   "Coller (2025) S7 Figs 3B, 4A and 4B")  # fmt: skip
@@ -170,7 +170,7 @@ FIGURES = {"balance-steer-input": steer_figure, "balance-wheel-paths": paths_fig
 
 def balance_section() -> Section:
     """Coller (2025): the simplified models' figures, the quotes, controllability, the full
-    validation model of every built-in bicycle, S7 Table 1 and the rides."""
+    validation model of every built-in bicycle, Coller (2025) S7 Table 1 and the rides."""
     items: list = [
         Text(
             "<p>Coller (2025), Klein's rear-steered bicycle: pendulum-on-carriage models, steer "
@@ -181,7 +181,7 @@ def balance_section() -> Section:
         steer_figure(),
         paths_fig(),
     ]
-    quotes = seed001_quotes()
+    quotes = coller2025_quotes()
     items.append(
         Table(
             ["Coller (2025) says", "printed", "Eq. (23)-(24) give", "follows"],

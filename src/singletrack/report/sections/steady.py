@@ -80,7 +80,7 @@ def _max_abs(a: Any) -> float:
 
 
 def independent_checks() -> dict[str, float]:
-    """The numbers of the checks table (each is also asserted by tests/steady)."""
+    """The numbers of the checks table (each is also asserted by the test suite)."""
     sv = load_steady_vehicle(VEHICLE)
     l, eps, t, t_c = sv.wheelbase, sv.steer_axis_tilt, sv.trail, sv.mechanical_trail
     fzf = sv.loads()[0]
