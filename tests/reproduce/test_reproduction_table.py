@@ -131,9 +131,11 @@ def test_coller2025_s7_table1_closed_form_rows(rows):
     mh = 80.95
     c1_all = mh * 0.665 / 1.09
     s_f = rsb["IFyy"] / rsb["rF"]
-    assert _find(rows, "coller2025", "Coller (2025) S7 Eq. (4) coefficient C_1 of rsb1, all")[0]["computed"] == \
+    found = _find(rows, "coller2025", "Coller (2025) S7 Eq. (4) coefficient C_1 of rsb1, all")
+    assert found[0]["computed"] == \
         pytest.approx(c1_all, rel=1e-12)
-    assert _find(rows, "coller2025", "Coller (2025) S7 Eq. (4) coefficient C_1 of rsb1, A2, A3")[0]["computed"] == \
+    found = _find(rows, "coller2025", "Coller (2025) S7 Eq. (4) coefficient C_1 of rsb1, A2, A3")
+    assert found[0]["computed"] == \
         pytest.approx(s_f + c1_all, rel=1e-12)
 
 

@@ -1,4 +1,5 @@
-"""Karanam & Chatterjee (2011) master curves: T - f1(0)/R and the steer less P cos(atan(a/g))/(R cos psi) collapse
+"""Karanam & Chatterjee (2011) master curves: T - f1(0)/R and the steer less
+P cos(atan(a/g))/(R cos psi) collapse
 onto one curve each of V^2/R; f1(0) from the trim equals the independent low-speed limits."""
 
 import json
@@ -65,7 +66,8 @@ def test_f1_zero_equals_the_corrected_eq13(rf, rr):
 
 
 def test_straight_line_limit_f0_zero_is_zero():
-    # f0(0) = 0: the shifted torque vanishes with the lateral acceleration (Karanam & Chatterjee (2011) sec. 3.2)
+    # f0(0) = 0: the shifted torque vanishes with the lateral acceleration
+    # (Karanam & Chatterjee (2011) sec. 3.2)
     ds = master_curves(load_cornering_vehicle("benchmark"), [50.0, 100.0], [0.01, 0.1, 1.0])
     t = np.abs(ds.torque_shifted.values)
     assert (t[:, 0] < t[:, 1] / 5).all() and (t[:, 1] < t[:, 2] / 5).all()

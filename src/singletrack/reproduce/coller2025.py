@@ -45,7 +45,8 @@ _QUOTE_NOTES = (
 )
 #: Coller (2025) S7 Table 1 entries that do not follow from the rsb1 parameter set, and why.
 _TABLE1_NOTES = {
-    ("None", "M_delta"): ("table", "Coller (2025) S7 kept the benchmark's steer-assembly terms (m_A u_A, I_Alx) "
+    ("None", "M_delta"): ("table", "Coller (2025) S7 kept the benchmark's steer-assembly terms "
+                                      "(m_A u_A, I_Alx) "
                           "while changing the trail; rsb1's own rigid front assembly gives 1.586."),
     ("None", "K_0"): ("table", "The same: with rsb1's own m_A u_A the coefficient is 1.930."),
     ("A4", "M_delta"): ("a4", "Table 1's A4 row keeps the benchmark's steer-assembly terms; with "

@@ -55,7 +55,8 @@ def _mass_centre(bike: BenchmarkParameters) -> tuple[float, float, float]:
 
 def karanam_chatterjee_eq13(bike: BenchmarkParameters, rf: float = 0.0, rr: float = 0.0,
                             as_printed: bool = False) -> float:  # fmt: skip
-    """Karanam & Chatterjee (2011) Eq. (13) as the rider's torque times R (N m^2), the convention of this module.
+    """Karanam & Chatterjee (2011) Eq. (13) as the rider's torque times R (N m^2), the convention of
+    this module.
 
     Eq. (13) is ``T = M g a t [L + sin(psi)]`` with ``L = a (t cos psi - rf sin psi) / (h P -
     a rf - (P - a) rr)`` (trail ``t``, tilt ``psi``, wheelbase ``P``, mass ``M``, mass centre

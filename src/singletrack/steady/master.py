@@ -119,7 +119,7 @@ def master_curves(vehicle: CorneringVehicle, radii: Any, lateral_accelerations: 
             "speed": (dims, V, {"units": "m/s"}),
             "steer_torque": (dims, T, {"units": "N m"}),
             "torque_shifted": (dims, T_shift, {"units": "N m",
-                                                "description": "T - f1(0)/R (Karanam & Chatterjee (2011) Eq. 3)"}),
+                                                "description": "T - f1(0)/R (Karanam & Chatterjee, Eq. 3)"}),
             "steer": (dims, delta, {"units": "rad"}),
             "steer_shifted": (dims, d_shift, {"units": "rad", "description":
                                               "delta - P cos(atan(a/g))/(R cos psi) (Eq. 18)"}),
