@@ -69,7 +69,9 @@ nav:
       - Master steering curves: master.md
       - Tyres: tyres.md
       - Motorcycles: motorcycles.md
+      - Nonlinear dynamics and simulation: dynamics.md
       - Design-space sweeps: sweep.md
+      - The explorer: explore.md
       - Reproduction table: reproduction.md
   - Command line: cli.md
   - API reference:
@@ -80,6 +82,7 @@ nav:
       - Balance: api/balance.md
       - Steady turning and trim: api/steady.md
       - Trials: api/trials.md
+      - Dynamics: api/dynamics.md
       - Sweeps: api/sweep.md
       - Reproduction: api/reproduce.md
       - Errors: api/errors.md
