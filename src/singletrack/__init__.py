@@ -94,6 +94,19 @@ _LAZY: dict[str, str] = {
     "process_trials": "singletrack.trials.batch",
     "process_folder": "singletrack.trials.batch",
     "synthetic_trial": "singletrack.trials.synthetic",
+    # nonlinear dynamics: equations of motion, linearisation, stability, simulation
+    "whipple_model": "singletrack.dynamics",
+    "linearise": "singletrack.dynamics",
+    "straight_running": "singletrack.dynamics",
+    "stability_map": "singletrack.dynamics.stability",
+    "simulate": "singletrack.dynamics.simulate",
+    # design-space sweeps
+    "read_spec": "singletrack.sweep",
+    "run_sweep": "singletrack.sweep",
+    # what the papers print against what we compute
+    "reproduction_table": "singletrack.reproduce",
+    # the local web app (needs the explore extra)
+    "serve_explorer": "singletrack.explore.server",
 }
 
 #: The one status vocabulary of every result (``singletrack.results.STATUSES``).

@@ -16,7 +16,7 @@ from typing import Any, TextIO
 
 from singletrack.errors import ParameterError, SingletrackError
 
-__all__ = ["BOKEH_MISSING", "build_server", "free_port", "require_bokeh", "serve"]
+__all__ = ["BOKEH_MISSING", "build_server", "free_port", "require_bokeh", "serve", "serve_explorer"]
 
 #: What to do when Bokeh is not installed.
 BOKEH_MISSING = ("the explorer needs Bokeh: install it with `pip install 'singletrack[explore]'` "
@@ -115,3 +115,7 @@ def serve(vehicle: str = "benchmark", host: str = "127.0.0.1", port: int = 5006,
         pass
     finally:
         server.stop()
+
+
+#: The flat API's name for :func:`serve`.
+serve_explorer = serve
