@@ -56,12 +56,15 @@ def test_motorcycle_linear_model_is_the_lumped_rigid_bicycle(name, run_cli):
     cs = st.critical_speeds(lumped)
     code, out, err = run_cli(["critical-speeds", name, "--json"])
     assert code == 0, err
-    assert json.loads(out)["weave_speeds"] == pytest.approx(cs.weave, rel=1e-12)
-    assert json.loads(out)["capsize_speeds"] == pytest.approx(cs.capsize, rel=1e-12)
+    assert json.loads(out)["weave_speeds_mps"] == pytest.approx(cs.weave, rel=1e-12)
+    assert json.loads(out)["capsize_speeds_mps"] == pytest.approx(cs.capsize, rel=1e-12)
     code, out, err = run_cli(["eig", name, "--speeds", "2:10:5", "--json"])
     assert code == 0, err
-    ours = st.eigen_sweep(lumped, np.linspace(2, 10, 5), vectors=False).to_dict()
-    assert json.loads(out)["modes"] == ours["modes"]
+    ours = st.eigen_sweep(lumped, np.linspace(2, 10, 5), vectors=False).eigenvalues
+    modes = json.loads(out)["modes"]
+    cli = np.array([np.array(m["real_per_s"]) + 1j * np.array(m["imag_rad_per_s"])
+                    for m in modes.values()]).T  # fmt: skip
+    assert cli == pytest.approx(ours, rel=1e-12)
 
 
 def test_trim_and_map_take_a_bicycleparameters_file(run_cli, tmp_path):
@@ -75,7 +78,7 @@ def test_trim_and_map_take_a_bicycleparameters_file(run_cli, tmp_path):
     code, out, err = run_cli(["map", str(path), "--speeds", "4:6:2", "--lateral-accelerations",
                               "1:2:2", "--json"])  # fmt: skip
     assert code == 0, err
-    assert np.shape(json.loads(out)["steer_torque"]) == (2, 2)
+    assert np.shape(json.loads(out)["steer_torque_Nm"]) == (2, 2)
 
 
 @pytest.mark.parametrize("name", BICYCLES)
@@ -170,7 +173,8 @@ def test_yellowrev_file_computes_with_a_warning_and_strict_refuses(run_cli, bp_m
     assert line.startswith("singletrack: warning:") and path.name in line
     assert "'IH" in line and "triangle inequality" in line and "by 0.0035 kg m^2" in line
     modes = json.loads(out)["modes"]
-    ours = np.stack([np.asarray(m["real"]) + 1j * np.asarray(m["imag"]) for m in modes.values()], -1)
+    ours = np.stack([np.asarray(m["real_per_s"]) + 1j * np.asarray(m["imag_rad_per_s"])
+                     for m in modes.values()], -1)  # fmt: skip
     ref, _ = bp_model(bp_nominal(path)).calc_eigen(v=np.linspace(2, 6, 3))
     assert_same_eigenvalues(ref, ours, 1e-9, path.name)
     code, out, err = run_cli(["eig", str(path), "--speeds", "2:6:3", "--json", "--strict"])

@@ -153,7 +153,7 @@ def test_out_naming_a_folder_or_a_file_as_folder(tmp_path):
     f = tmp_path / "x.html"
     f.write_text("keep", encoding="utf-8")
     code, out, err = cli(["report", "--out", f])
-    assert_policy(code, out, err, 2, "not a folder")
+    assert_policy(code, out, err, 2, "expected a directory")
     assert f.read_text(encoding="utf-8") == "keep"
 
 

@@ -159,7 +159,7 @@ def test_paper_filter_and_unknown_key():
     only = reproduction_table("cossalter2010")
     assert {e.paper for e in only} == {"cossalter2010"}
     with pytest.raises(ParameterError, match="expected one of"):
-        reproduction_table("coller2025")
+        reproduction_table("no-such-paper")
 
 
 def test_cli_reproduce_json(run_cli):

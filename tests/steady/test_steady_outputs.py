@@ -53,8 +53,8 @@ def test_csv_round_trip(tmp_path):
     path = write_ratios_csv(ds, tmp_path / "r.csv")
     back = pd.read_csv(path)
     assert len(back) == 2 * 1 * 3 * 7
-    row = back[(back.tyre == "sharp") & np.isclose(back.rider_lean_deg, -3) & (back.speed_mps == 5)]
-    sel = ds.sel(tyre="sharp", speed=5.0).isel(radius=0, rider_lean=0)
+    row = back[(back.tyre == "cain2012-sharp") & np.isclose(back.rider_lean_deg, -3) & (back.speed_mps == 5)]
+    sel = ds.sel(tyre="cain2012-sharp", speed=5.0).isel(radius=0, rider_lean=0)
     assert float(row.torque_per_lateral_acceleration_Nm_s2_per_m.iloc[0]) == pytest.approx(
         float(sel.torque_per_lateral_acceleration), rel=1e-15
     )
@@ -100,19 +100,19 @@ def test_cli_steady_json_equals_api(run_cli):
     api = steady_turn(
         "mtb-instrumented", 5.0, -12.19, math.radians(-2.0), tyres="roland", load_case="subject-2"
     )
-    from singletrack.cli.steady import _rows
-
-    rows = _rows(api)  # the API's quantities under their unit-carrying names, angles in deg
-    assert len(rows) == 19
-    for name, value, _ in rows:
-        assert got[name] == value, name
+    # --json prints the result contract: the API's to_dict(), key for key
+    for name, value in api.to_dict().items():
+        if isinstance(value, float):
+            assert got[name] == pytest.approx(value, rel=1e-15, abs=0), name
+        elif isinstance(value, str):
+            assert got[name] == value, name
     assert got["steer_deg"] == math.degrees(float(api.steer))
     assert got["status"] == "ok" and got["mode"] == "prediction"
     got = _json(
         run_cli,
         ["steady", "mtb-instrumented", "--speed", "4", "--radius", "12", "--roll", "-9", "--json"],
     )
-    api = steady_turn_from_roll("mtb-instrumented", 4.0, 12.0, math.radians(9.0))
+    api = steady_turn_from_roll("mtb-instrumented", 4.0, 12.0, math.radians(-9.0))  # ISO roll
     assert got["steer_deg"] == math.degrees(float(api.steer))
     assert got["rider_lean_deg"] == math.degrees(float(api.rider_lean))
     assert got["mode"] == "comparison"
@@ -248,15 +248,12 @@ def test_report_section_matches_api_and_cli(run_cli):
                 "--json",
             ],
         )
-        from singletrack.cli.steady import _rows
-
-        cli_values = {name: v for name, v, _ in _rows(api)}
+        contract = api.to_dict()  # what --json prints
         for (key, _, factor, _), cell in zip(WORKED_COLUMNS, row[1:], strict=False):
             value = float(getattr(api, key))
-            name = key + "_deg" if f"{key}_deg" in cli_values else next(
-                n for n in cli_values if n.startswith(key + "_") or n == key)
-            expected = math.degrees(value) if name.endswith("_deg") else value
-            assert cli[name] == pytest.approx(expected, rel=1e-15, abs=0), (tyre, key)
+            names = [n for n in contract if n == key or n.startswith(key + "_")]
+            assert names, key
+            assert cli[names[0]] == pytest.approx(float(contract[names[0]]), rel=1e-15, abs=0), (tyre, key)
             assert float(cell) == pytest.approx(value * factor, rel=6e-6, abs=1e-12), (tyre, key)
         assert row[-1] == "ok"
 

@@ -28,8 +28,7 @@ def test_quoted_example_rows_equal_api_and_cli(run_cli):
         data = json.loads(out)
         assert data["steer_torque_Nm"] == pytest.approx(float(r.steer_torque), rel=1e-12)
         for k in COMPONENTS:
-            assert data[f"component_{k}_Nm"] == pytest.approx(float(r.components[k]), rel=1e-12)
-            assert data["components_Nm"][k] == data[f"component_{k}_Nm"]
+            assert data["components_Nm"][k] == pytest.approx(float(r.components[k]), rel=1e-12)
 
 
 def test_cli_trim_point_without_equilibrium_exits_1(run_cli):

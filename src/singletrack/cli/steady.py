@@ -115,10 +115,8 @@ def steady_command(
     # a point without numbers (the model cannot satisfy it) exits 1 after reporting why
     failed = status not in (STATUS_OK, STATUS_STEER)
     if as_json:
-        emit_json({"mode": result.mode, "vehicle": result.vehicle, "load_case": result.load_case,
-                   "tyres": {"front": result.tyres[0], "rear": result.tyres[1]},
-                   "status": status, "reason": str(result.reason),
-                   **{k: v for k, v, _ in _rows(result)}})  # fmt: skip
+        # the result contract (singletrack.results): the same keys and signs as `trim --json`
+        emit_json(result.to_dict())
     else:
         table = Table("quantity", "value", "unit",
                       title=f"steady turn ({result.mode} mode) of {result.vehicle}, load case "
@@ -126,7 +124,7 @@ def steady_command(
         for key, value, unit in _rows(result):
             table.add_row(key, f"{value:.6g}", unit)
         console.print(table)
-        if status == "ok":
+        if status == "ok" and not str(result.reason):
             console.print("status: ok")
         elif not failed:
             err_console.print(f"singletrack: warning: {status}: {result.reason}")

@@ -138,10 +138,8 @@ def register(app: typer.Typer) -> None:
         # no equilibrium: reported on stderr, exit 1 (beyond friction keeps its numbers: exit 0)
         failed = status not in ("ok", "infeasible")  # infeasible (beyond friction) keeps its numbers
         if as_json:
-            payload = {"vehicle": v.name, "status": status, "reason": str(result.reason),
-                       "reference": reference, **_with_units(values),
-                       "components_Nm": {k: values[f"component_{k}"] for k in COMPONENTS}}  # fmt: skip
-            emit_json(payload)
+            # the result contract (singletrack.results): the same keys and signs as `steady`
+            emit_json({**result.to_dict(), "vehicle": v.name})
         elif not failed:
             from rich.table import Table
 

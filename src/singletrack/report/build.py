@@ -116,6 +116,7 @@ FIGURE_MODULES: list[str] = [
     "singletrack.report.sections.trim",
     "singletrack.report.sections.master",
     "singletrack.report.sections.sweep",
+    "singletrack.report.sections.dynamics",
 ]
 
 

@@ -46,6 +46,8 @@ def dynamics_section() -> Section:
             figure_svg(stability_figure(turns, "benchmark: straight running and steady turns")),
             "Eigenvalues against speed, upright (solid colours) and in steady left turns at 10 and 25 "
             "deg of roll (fainter); shaded: self-stable upright.",
+            "dynamics-stability",
+            "Meijaard et al. (2007) eigenvalues against speed (upright), extended to steady turns",
         )
     )
     stable = turns.stable
@@ -66,6 +68,7 @@ def dynamics_section() -> Section:
             figure_svg(simulation_figure(sim, "benchmark at 5 m/s: a 0.8 N m, 0.3 s steer-torque pulse")),
             "Hands-free response of the self-stable benchmark to a steer-left torque pulse: "
             "it steers left, leans right (countersteering) and recovers upright on a new heading.",
+            "dynamics-simulation",
         )
     )
     return Section(
@@ -74,3 +77,12 @@ def dynamics_section() -> Section:
         items,
         "Meijaard et al. (2007); Kane's method with sympy.physics.mechanics",
     )
+
+
+def _figure(name: str) -> Figure:
+    """One of the section's figures (it needs the section's computations)."""
+    return next(i for i in dynamics_section().items if isinstance(i, Figure) and i.name == name)
+
+
+#: Figures that ``singletrack report --figure NAME`` regenerates alone.
+FIGURES = {name: (lambda n=name: _figure(n)) for name in ("dynamics-stability", "dynamics-simulation")}
