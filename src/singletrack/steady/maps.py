@@ -33,7 +33,8 @@ __all__ = [
 STATUS_CODES = {"ok": 0, "infeasible": 1, "not-converged": 2, "failed": 3}
 
 _UNITS = {
-    "roll": "rad", "steer": "rad", "pitch": "rad", "sideslip": "rad", "yaw_rate": "rad/s",
+    "roll": "rad", "roll_into_turn": "rad", "steer": "rad", "pitch": "rad", "sideslip": "rad",
+    "yaw_rate": "rad/s",
     "rider_lean": "rad", "steer_torque": "N m", "acceleration_index": "N m s^2/m",
     "normal_trail": "m", "ground_steer": "rad", "drag": "N", "speed": "m/s",
     "lateral_acceleration": "m/s^2", "longitudinal_acceleration": "m/s^2",
