@@ -5,6 +5,7 @@ problem, no traceback; outputs written before stay intact."""
 from __future__ import annotations
 
 import json
+import re
 import shutil
 
 import pytest
@@ -17,12 +18,16 @@ def _cases(family: str) -> list[tuple[str, str]]:
     return sorted(expected.items())
 
 
+#: Cases that are an empty folder (git cannot carry one, so the test makes it).
+_EMPTY = {"empty-folder"}
+
+
 @pytest.mark.parametrize("family", ["vehicle-toml", "benchmark-txt", "cornering-toml", "trial"])
 def test_at_least_100_per_family(family):
     cases = _cases(family)
     assert len(cases) >= 100
     for name, _ in cases:
-        assert (BAD / family / name).exists(), name
+        assert name in _EMPTY or (BAD / family / name).exists(), name
 
 
 @pytest.mark.parametrize(("name", "expect"), _cases("vehicle-toml"))
@@ -50,7 +55,10 @@ def test_cornering_toml(name, expect):
 @pytest.mark.parametrize(("name", "expect"), _cases("trial"))
 def test_trial(name, expect, tmp_path):
     folder = tmp_path / name
-    shutil.copytree(BAD / "trial" / name, folder)
+    if name in _EMPTY:  # git keeps no empty folder: made here
+        folder.mkdir()
+    else:
+        shutil.copytree(BAD / "trial" / name, folder)
     out_csv = tmp_path / "blocks.csv"
     out_csv.write_text("previous\n", encoding="utf-8")
     code, out, err = cli(["trials", folder, "--tyre", "idealized", "--out", out_csv])
@@ -124,7 +132,10 @@ def test_some_trials_unusable_exit_1(tmp_path):
     code, out, err = cli(["synth-trials", folder, "--noise", "0"])
     assert_policy(code, out, err, 0)
     shutil.copy(BAD / "trial" / "csv-nan-steer_torque" / "t.csv", folder / "zz.csv")
-    shutil.copy(BAD / "trial" / "csv-nan-steer_torque" / "t.toml", folder / "zz.toml")
+    meta = (BAD / "trial" / "csv-nan-steer_torque" / "t.toml").read_text(encoding="utf-8")
+    # a trial id of its own: the synthetic batch may hold the same one
+    meta = re.sub(r'(?m)^id = ".*"$', 'id = "ZZ-unusable"', meta, count=1)
+    (folder / "zz.toml").write_text(meta, encoding="utf-8")
     code, out, err = cli(["trials", folder, "--tyre", "idealized", "--json"])
     assert_policy(code, out, err, 1)
     assert "zz.csv" in err and "steer_torque" in err
