@@ -125,7 +125,7 @@ LAWS = {"front": mf_mc("front"), "rear": mf_mc("rear")}
 
 
 def test_packaged_sets_are_the_shared_file() -> None:
-    """[E] Tables 9.1-9.3 as transcribed in ../shared/data: the packaged copy is the same."""
+    """[E] Tables 9.1-9.3 as transcribed in tests/data/reference/tyres: the packaged copy is the same."""
     packaged = load_mf_mc_sets()
     for wheel, name in (("front", "front_120_70_ZR17"), ("rear", "rear_180_55_ZR17")):
         for key in MF_MC_COEFFICIENTS:
